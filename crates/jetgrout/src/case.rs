@@ -1,0 +1,479 @@
+//! Case files (TOML): reading, unit conversion and checks, with errors that name the key and
+//! its line. See docs/case-file.md for every key.
+
+use crate::units::{Dimension, Quantity, to_si};
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use toml::Spanned;
+
+/// A case-file error: one message naming the key (and line where known).
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum CaseError {
+    #[error("cannot read case file {path}: {reason}")]
+    Read { path: String, reason: String },
+    #[error("{source_name}: {message}")]
+    Syntax { source_name: String, message: String },
+    #[error("{source_name}:{line}: `{key}`: {message}")]
+    Invalid { source_name: String, key: String, line: usize, message: String },
+}
+
+type Q = Spanned<Quantity>;
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+struct RawCase {
+    name: Option<String>,
+    description: Option<String>,
+    dimension: Spanned<u8>,
+    spacing: Q,
+    end_time: Q,
+    gravity: Option<Spanned<Vec<Quantity>>>,
+    domain: RawDomain,
+    #[serde(default)]
+    time: RawTime,
+    #[serde(default)]
+    numerics: RawNumerics,
+    #[serde(default)]
+    output: RawOutput,
+    materials: Spanned<BTreeMap<String, RawMaterial>>,
+    #[serde(rename = "region")]
+    regions: Spanned<Vec<Spanned<RawRegion>>>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+struct RawDomain {
+    min: Spanned<Vec<Quantity>>,
+    max: Spanned<Vec<Quantity>>,
+    periodic: Option<Vec<bool>>,
+}
+
+#[derive(Deserialize, Debug, Default)]
+#[serde(deny_unknown_fields)]
+struct RawTime {
+    max_step: Option<Q>,
+    min_step: Option<Q>,
+    courant: Option<Q>,
+}
+
+#[derive(Deserialize, Debug, Default)]
+#[serde(deny_unknown_fields)]
+struct RawNumerics {
+    re_number_density: Option<Q>,
+    re_laplacian: Option<Q>,
+    source_blend: Option<Q>,
+    compressibility: Option<Q>,
+    ppe_tolerance: Option<Q>,
+    ppe_max_iterations: Option<Spanned<u32>>,
+    clamp_negative_pressure: Option<bool>,
+    collision: Option<bool>,
+    collision_distance: Option<Q>,
+    restitution: Option<Q>,
+    surface_number_density_ratio: Option<Q>,
+    surface_neighbour_ratio: Option<Q>,
+    neighbour_skin: Option<Q>,
+    reorder_every: Option<u32>,
+    max_velocity: Option<Q>,
+}
+
+#[derive(Deserialize, Debug, Default)]
+#[serde(deny_unknown_fields)]
+struct RawOutput {
+    vtk_every: Option<Q>,
+    csv_every: Option<Q>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+struct RawMaterial {
+    density: Q,
+    viscosity: Option<Q>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+struct RawRegion {
+    kind: Spanned<String>,
+    shape: Option<Spanned<String>>,
+    material: Spanned<String>,
+    min: Option<Spanned<Vec<Quantity>>>,
+    max: Option<Spanned<Vec<Quantity>>>,
+    base: Option<Spanned<Vec<Quantity>>>,
+    axis: Option<Spanned<Vec<f64>>>,
+    radius: Option<Q>,
+    height: Option<Q>,
+    open_top: Option<bool>,
+}
+
+/// The geometry of a region, in SI units.
+#[derive(Clone, Debug, PartialEq)]
+pub enum RegionShape {
+    Box { min: Vec<f64>, max: Vec<f64> },
+    Cylinder { base: Vec<f64>, axis: Vec<f64>, radius_m: f64, height_m: f64 },
+    Tank { inner_min: Vec<f64>, inner_max: Vec<f64>, open_top: bool },
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RegionKind {
+    Fluid,
+    Wall,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Region {
+    pub kind: RegionKind,
+    pub shape: RegionShape,
+    /// Index into [`Case::materials`].
+    pub material: usize,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct MaterialSpec {
+    pub name: String,
+    pub density_kg_per_m3: f64,
+    pub viscosity_pa_s: f64,
+}
+
+/// Numerical settings, in SI; defaults in [`Numerics::default`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Numerics {
+    pub re_number_density: f64,
+    pub re_laplacian: f64,
+    pub source_blend: f64,
+    pub compressibility_per_pa: f64,
+    pub ppe_tolerance: f64,
+    pub ppe_max_iterations: usize,
+    pub clamp_negative_pressure: bool,
+    pub collision: bool,
+    pub collision_distance: f64,
+    pub restitution: f64,
+    pub surface_number_density_ratio: f64,
+    pub surface_neighbour_ratio: f64,
+    pub neighbour_skin: f64,
+    pub reorder_every: u64,
+    pub max_velocity_m_per_s: f64,
+}
+
+impl Default for Numerics {
+    fn default() -> Self {
+        Self {
+            re_number_density: 2.1,
+            re_laplacian: 3.1,
+            source_blend: 0.05,
+            compressibility_per_pa: 0.45e-9,
+            ppe_tolerance: 1e-6,
+            ppe_max_iterations: 2000,
+            clamp_negative_pressure: true,
+            collision: true,
+            collision_distance: 0.5,
+            restitution: 0.2,
+            surface_number_density_ratio: 0.97,
+            surface_neighbour_ratio: 0.85,
+            neighbour_skin: 0.3,
+            reorder_every: 25,
+            max_velocity_m_per_s: 500.0,
+        }
+    }
+}
+
+/// A checked case, all quantities in SI.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Case {
+    pub name: String,
+    pub description: String,
+    pub dimension: usize,
+    pub spacing_m: f64,
+    pub end_time_s: f64,
+    pub gravity_m_per_s2: Vec<f64>,
+    pub domain_min: Vec<f64>,
+    pub domain_max: Vec<f64>,
+    pub periodic: Vec<bool>,
+    pub max_time_step_s: f64,
+    pub min_time_step_s: f64,
+    pub courant: f64,
+    pub numerics: Numerics,
+    /// Interval between VTK frames (s).
+    pub vtk_every_s: Option<f64>,
+    /// Interval between CSV frames (s).
+    pub csv_every_s: Option<f64>,
+    pub materials: Vec<MaterialSpec>,
+    pub regions: Vec<Region>,
+}
+
+struct Checker<'a> {
+    source: &'a str,
+    name: &'a str,
+}
+
+impl Checker<'_> {
+    fn line(&self, span: std::ops::Range<usize>) -> usize {
+        self.source[..span.start.min(self.source.len())].matches('\n').count() + 1
+    }
+
+    fn err<T>(&self, key: &str, span: std::ops::Range<usize>, message: impl Into<String>) -> Result<T, CaseError> {
+        Err(CaseError::Invalid { source_name: self.name.into(), key: key.into(), line: self.line(span), message: message.into() })
+    }
+
+    fn q(&self, key: &str, q: &Q, dim: Dimension) -> Result<f64, CaseError> {
+        match to_si(q.get_ref(), dim) {
+            Ok(v) if v.is_finite() => Ok(v),
+            Ok(v) => self.err(key, q.span(), format!("{v} is not a finite number")),
+            Err(m) => self.err(key, q.span(), m),
+        }
+    }
+
+    fn positive(&self, key: &str, q: &Q, dim: Dimension) -> Result<f64, CaseError> {
+        let v = self.q(key, q, dim)?;
+        if v > 0.0 { Ok(v) } else { self.err(key, q.span(), format!("must be positive, got {v}")) }
+    }
+
+    fn opt(&self, key: &str, q: &Option<Q>, dim: Dimension, default: f64, lo: f64, hi: f64) -> Result<f64, CaseError> {
+        let Some(q) = q else { return Ok(default) };
+        let v = self.q(key, q, dim)?;
+        if v < lo || v > hi { self.err(key, q.span(), format!("{v} is outside the allowed range [{lo}, {hi}]")) } else { Ok(v) }
+    }
+
+    fn vector(&self, key: &str, v: &Spanned<Vec<Quantity>>, dim: usize, unit: Dimension) -> Result<Vec<f64>, CaseError> {
+        if v.get_ref().len() != dim {
+            return self.err(key, v.span(), format!("needs {dim} components for a {dim}D case, got {}", v.get_ref().len()));
+        }
+        v.get_ref()
+            .iter()
+            .map(|q| match to_si(q, unit) {
+                Ok(x) if x.is_finite() => Ok(x),
+                Ok(x) => self.err(key, v.span(), format!("{x} is not finite")),
+                Err(m) => self.err(key, v.span(), m),
+            })
+            .collect()
+    }
+}
+
+impl Case {
+    /// Reads a case file from disk.
+    pub fn from_file(path: &std::path::Path) -> Result<Case, CaseError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| CaseError::Read { path: path.display().to_string(), reason: e.to_string() })?;
+        Case::from_toml(&text, &path.display().to_string())
+    }
+
+    /// Parses and checks case text; `source_name` appears in error messages.
+    pub fn from_toml(text: &str, source_name: &str) -> Result<Case, CaseError> {
+        let raw: RawCase = toml::from_str(text).map_err(|e| CaseError::Syntax {
+            source_name: source_name.into(),
+            message: e.to_string().trim_end().replace('\n', "\n  "),
+        })?;
+        let c = Checker { source: text, name: source_name };
+        let dimension = *raw.dimension.get_ref() as usize;
+        if dimension != 2 && dimension != 3 {
+            return c.err("dimension", raw.dimension.span(), format!("must be 2 or 3, got {dimension}"));
+        }
+        let spacing_m = c.positive("spacing", &raw.spacing, Dimension::Length)?;
+        let end_time_s = c.positive("end_time", &raw.end_time, Dimension::Time)?;
+        let gravity_m_per_s2 = match &raw.gravity {
+            Some(g) => c.vector("gravity", g, dimension, Dimension::Acceleration)?,
+            None => (0..dimension).map(|a| if a == dimension - 1 { -9.81 } else { 0.0 }).collect(),
+        };
+        let domain_min = c.vector("domain.min", &raw.domain.min, dimension, Dimension::Length)?;
+        let domain_max = c.vector("domain.max", &raw.domain.max, dimension, Dimension::Length)?;
+        if let Some(a) = (0..dimension).find(|&a| domain_max[a] <= domain_min[a]) {
+            return c.err("domain.max", raw.domain.max.span(), format!("component {a} must exceed domain.min ({} ≤ {})", domain_max[a], domain_min[a]));
+        }
+        let periodic = raw.domain.periodic.clone().unwrap_or_else(|| vec![false; dimension]);
+        if periodic.len() != dimension {
+            return c.err("domain.periodic", raw.domain.min.span(), format!("needs {dimension} entries"));
+        }
+        let t = &raw.time;
+        let max_time_step_s = c.opt("time.max_step", &t.max_step, Dimension::Time, 1e-3, 1e-12, 10.0)?;
+        let min_time_step_s = c.opt("time.min_step", &t.min_step, Dimension::Time, 1e-9, 0.0, max_time_step_s)?;
+        let courant = c.opt("time.courant", &t.courant, Dimension::Dimensionless, 0.2, 1e-4, 1.0)?;
+        let n = &raw.numerics;
+        let d = Numerics::default();
+        let re_number_density = c.opt("numerics.re_number_density", &n.re_number_density, Dimension::Dimensionless, d.re_number_density, 1.5, 5.0)?;
+        let numerics = Numerics {
+            re_number_density,
+            re_laplacian: c.opt("numerics.re_laplacian", &n.re_laplacian, Dimension::Dimensionless, d.re_laplacian, 1.5, 6.0)?,
+            source_blend: c.opt("numerics.source_blend", &n.source_blend, Dimension::Dimensionless, d.source_blend, 0.0, 1.0)?,
+            compressibility_per_pa: c.opt("numerics.compressibility", &n.compressibility, Dimension::Compressibility, d.compressibility_per_pa, 0.0, 1e-3)?,
+            ppe_tolerance: c.opt("numerics.ppe_tolerance", &n.ppe_tolerance, Dimension::Dimensionless, d.ppe_tolerance, 1e-14, 0.1)?,
+            ppe_max_iterations: match &n.ppe_max_iterations {
+                Some(v) if *v.get_ref() == 0 => return c.err("numerics.ppe_max_iterations", v.span(), "must be at least 1"),
+                Some(v) => *v.get_ref() as usize,
+                None => d.ppe_max_iterations,
+            },
+            clamp_negative_pressure: n.clamp_negative_pressure.unwrap_or(d.clamp_negative_pressure),
+            collision: n.collision.unwrap_or(d.collision),
+            collision_distance: c.opt("numerics.collision_distance", &n.collision_distance, Dimension::Dimensionless, d.collision_distance, 0.0, 1.0)?,
+            restitution: c.opt("numerics.restitution", &n.restitution, Dimension::Dimensionless, d.restitution, 0.0, 1.0)?,
+            surface_number_density_ratio: c.opt("numerics.surface_number_density_ratio", &n.surface_number_density_ratio, Dimension::Dimensionless, d.surface_number_density_ratio, 0.5, 1.0)?,
+            surface_neighbour_ratio: c.opt("numerics.surface_neighbour_ratio", &n.surface_neighbour_ratio, Dimension::Dimensionless, d.surface_neighbour_ratio, 0.0, 1.0)?,
+            neighbour_skin: c.opt("numerics.neighbour_skin", &n.neighbour_skin, Dimension::Dimensionless, d.neighbour_skin, 0.0, 2.0)?,
+            reorder_every: n.reorder_every.map_or(d.reorder_every, u64::from),
+            max_velocity_m_per_s: c.opt("numerics.max_velocity", &n.max_velocity, Dimension::Velocity, d.max_velocity_m_per_s, 1e-6, 1e5)?,
+        };
+        let o = &raw.output;
+        let vtk_every_s = o.vtk_every.as_ref().map(|q| c.positive("output.vtk_every", q, Dimension::Time)).transpose()?;
+        let csv_every_s = o.csv_every.as_ref().map(|q| c.positive("output.csv_every", q, Dimension::Time)).transpose()?;
+
+        let mut materials = Vec::new();
+        for (name, m) in raw.materials.get_ref() {
+            let key = format!("materials.{name}");
+            materials.push(MaterialSpec {
+                name: name.clone(),
+                density_kg_per_m3: c.positive(&format!("{key}.density"), &m.density, Dimension::Density)?,
+                viscosity_pa_s: match &m.viscosity {
+                    Some(q) => c.positive(&format!("{key}.viscosity"), q, Dimension::Viscosity)?,
+                    None => 0.0,
+                },
+            });
+        }
+        let mut regions = Vec::new();
+        for (k, r) in raw.regions.get_ref().iter().enumerate() {
+            regions.push(read_region(&c, k, r, dimension, &materials)?);
+        }
+        if !regions.iter().any(|r| r.kind == RegionKind::Fluid) {
+            return c.err("region", raw.regions.span(), "the case has no fluid region");
+        }
+        let density = |r: &Region| materials[r.material].density_kg_per_m3;
+        let fluid: Vec<f64> = regions.iter().filter(|r| r.kind == RegionKind::Fluid).map(density).collect();
+        let (lo, hi) = fluid.iter().fold((f64::MAX, 0.0f64), |(a, b), &d| (a.min(d), b.max(d)));
+        if hi / lo > 20.0 {
+            return c.err("materials", raw.materials.span(), format!("fluid densities range from {lo} to {hi} kg/m³; a ratio above 20 is beyond this pressure solver"));
+        }
+        Ok(Case {
+            name: raw.name.unwrap_or_else(|| source_name.to_string()),
+            description: raw.description.unwrap_or_default(),
+            dimension,
+            spacing_m,
+            end_time_s,
+            gravity_m_per_s2,
+            domain_min,
+            domain_max,
+            periodic,
+            max_time_step_s,
+            min_time_step_s,
+            courant,
+            numerics,
+            vtk_every_s,
+            csv_every_s,
+            materials,
+            regions,
+        })
+    }
+}
+
+fn read_region(c: &Checker, k: usize, r: &Spanned<RawRegion>, dim: usize, materials: &[MaterialSpec]) -> Result<Region, CaseError> {
+    let key = |f: &str| format!("region[{k}].{f}");
+    let span = r.span();
+    let r = r.get_ref();
+    let material = match materials.iter().position(|m| &m.name == r.material.get_ref()) {
+        Some(m) => m,
+        None => {
+            let known: Vec<&str> = materials.iter().map(|m| m.name.as_str()).collect();
+            return c.err(&key("material"), r.material.span(), format!("unknown material \"{}\" (defined: {})", r.material.get_ref(), known.join(", ")));
+        }
+    };
+    let need_vec = |f: &str, v: &Option<Spanned<Vec<Quantity>>>| match v {
+        Some(v) => c.vector(&key(f), v, dim, Dimension::Length),
+        None => c.err(&key(f), span.clone(), "is required for this region"),
+    };
+    let kind = match r.kind.get_ref().as_str() {
+        "fluid" => RegionKind::Fluid,
+        "wall" | "tank" => RegionKind::Wall,
+        other => return c.err(&key("kind"), r.kind.span(), format!("unknown kind \"{other}\" (use fluid, wall or tank)")),
+    };
+    let boxed = || -> Result<(Vec<f64>, Vec<f64>), CaseError> {
+        let (min, max) = (need_vec("min", &r.min)?, need_vec("max", &r.max)?);
+        if let Some(a) = (0..dim).find(|&a| max[a] <= min[a]) {
+            return c.err(&key("max"), r.max.as_ref().map_or(span.clone(), |m| m.span()), format!("component {a} must exceed min"));
+        }
+        Ok((min, max))
+    };
+    let shape = if r.kind.get_ref() == "tank" {
+        let (inner_min, inner_max) = boxed()?;
+        RegionShape::Tank { inner_min, inner_max, open_top: r.open_top.unwrap_or(true) }
+    } else {
+        match r.shape.as_ref().map(|s| s.get_ref().as_str()) {
+            Some("box") | None => {
+                let (min, max) = boxed()?;
+                RegionShape::Box { min, max }
+            }
+            Some("cylinder") => {
+                let base = need_vec("base", &r.base)?;
+                let axis = match &r.axis {
+                    Some(a) if a.get_ref().len() == dim && a.get_ref().iter().any(|x| *x != 0.0) => {
+                        let n = a.get_ref().iter().map(|x| x * x).sum::<f64>().sqrt();
+                        a.get_ref().iter().map(|x| x / n).collect()
+                    }
+                    Some(a) => return c.err(&key("axis"), a.span(), format!("needs {dim} components, not all zero")),
+                    None => (0..dim).map(|a| if a == dim - 1 { 1.0 } else { 0.0 }).collect(),
+                };
+                let need = |f: &str, q: &Option<Q>| match q {
+                    Some(q) => c.positive(&key(f), q, Dimension::Length),
+                    None => c.err(&key(f), span.clone(), "is required for a cylinder"),
+                };
+                RegionShape::Cylinder { base, axis, radius_m: need("radius", &r.radius)?, height_m: need("height", &r.height)? }
+            }
+            Some(other) => {
+                let s = r.shape.as_ref().map_or(span.clone(), |s| s.span());
+                return c.err(&key("shape"), s, format!("unknown shape \"{other}\" (use box or cylinder)"));
+            }
+        }
+    };
+    Ok(Region { kind, shape, material })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const GOOD: &str = r#"
+dimension = 2
+spacing = "10 mm"
+end_time = 0.1
+[domain]
+min = [-0.1, -0.1]
+max = [1.1, 0.7]
+[materials.water]
+density = 1000
+viscosity = "1 mPa s"
+[[region]]
+kind = "tank"
+material = "water"
+min = [0, 0]
+max = [1, 0.6]
+[[region]]
+kind = "fluid"
+material = "water"
+min = [0, 0]
+max = ["250 mm", "0.5 m"]
+"#;
+
+    #[test]
+    fn reads_a_good_case_in_si() {
+        let c = Case::from_toml(GOOD, "good.toml").unwrap();
+        assert_eq!(c.spacing_m, 0.01);
+        assert_eq!(c.materials[0].viscosity_pa_s, 1e-3);
+        assert_eq!(c.regions[1].shape, RegionShape::Box { min: vec![0.0, 0.0], max: vec![0.25, 0.5] });
+        assert_eq!(c.gravity_m_per_s2, vec![0.0, -9.81]);
+    }
+
+    fn error_of(text: &str) -> String {
+        Case::from_toml(text, "case.toml").unwrap_err().to_string()
+    }
+
+    #[test]
+    fn bad_input_names_key_and_line() {
+        let e = error_of(&GOOD.replace("end_time = 0.1", "end_time = 0.1\nspeling = 3"));
+        assert!(e.contains("speling"), "{e}");
+        let e = error_of(&GOOD.replace("\"10 mm\"", "-0.01"));
+        assert!(e.contains("case.toml:3: `spacing`: must be positive"), "{e}");
+        let e = error_of(&GOOD.replace("material = \"water\"\nmin = [0, 0]\nmax = [\"250", "material = \"oil\"\nmin = [0, 0]\nmax = [\"250"));
+        assert!(e.contains("unknown material \"oil\"") && e.contains("region[1].material"), "{e}");
+        let e = error_of(&GOOD.replace("\"10 mm\"", "\"10 MPa\""));
+        assert!(e.contains("unknown unit \"MPa\""), "{e}");
+        let e = error_of(&GOOD.replace("kind = \"fluid\"", "kind = \"wall\""));
+        assert!(e.contains("no fluid region"), "{e}");
+        let e = error_of("dimension = [");
+        assert!(e.starts_with("case.toml: "), "{e}");
+    }
+}

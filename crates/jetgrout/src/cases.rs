@@ -1,0 +1,37 @@
+//! Cases embedded in the binary, so that users start from a working file
+//! (`jetgrout case show NAME`).
+
+/// (name, TOML text) of every embedded case.
+pub const CASES: &[(&str, &str)] = &[
+    ("dam-break", include_str!("../../../cases/dam-break.toml")),
+    ("dam-break-3d", include_str!("../../../cases/dam-break-3d.toml")),
+    ("hydrostatic", include_str!("../../../cases/hydrostatic.toml")),
+    ("hydrostatic-3d", include_str!("../../../cases/hydrostatic-3d.toml")),
+    ("poiseuille", include_str!("../../../cases/poiseuille.toml")),
+];
+
+/// The case `jetgrout run` runs without arguments.
+pub const DEFAULT: &str = "dam-break";
+
+pub fn find(name: &str) -> Option<&'static str> {
+    CASES.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
+}
+
+pub fn names() -> Vec<&'static str> {
+    CASES.iter().map(|(n, _)| *n).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::case::Case;
+
+    #[test]
+    fn every_embedded_case_parses() {
+        for (name, text) in CASES {
+            let c = Case::from_toml(text, name).unwrap_or_else(|e| panic!("{name}: {e}"));
+            assert_eq!(&c.name, name);
+        }
+        assert!(find(DEFAULT).is_some());
+    }
+}

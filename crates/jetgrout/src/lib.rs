@@ -1,0 +1,8 @@
+//! jetgrout — the domain crate: case files with units, the embedded cases, runs with their
+//! outputs, and plots. The MPS engine itself lives in the `mps` crate.
+
+pub mod case;
+pub mod cases;
+pub mod plots;
+pub mod run;
+pub mod units;

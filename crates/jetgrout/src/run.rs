@@ -1,0 +1,301 @@
+//! Turning a [`Case`] into an engine simulation, and running it with outputs:
+//! `vtk/` (VTU frames + `particles.pvd`), `frames/` (CSV frames + `times.csv`), `final.csv`
+//! and `summary.json`.
+
+use crate::case::{Case, RegionKind, RegionShape};
+use mps::geometry::{self, GeometryError, Region, Role, Shape};
+use mps::io::{Frame, csv, vtu};
+use mps::terms::collision::Collision;
+use mps::{Config, Domain, Kernel, Kind, Material, Simulation, Vect};
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    #[error("{0}")]
+    Setup(String),
+    #[error("cannot write {path}: {reason}")]
+    Output { path: String, reason: String },
+    #[error("{message}; the frames written so far are kept in {out}")]
+    BlewUp { message: String, out: String },
+}
+
+/// Bytes of memory one particle needs, counting its neighbour list and PPE row.
+fn bytes_per_particle(dim: usize) -> f64 {
+    if dim == 2 { 1_000.0 } else { 4_000.0 }
+}
+
+fn available_memory_bytes() -> f64 {
+    std::fs::read_to_string("/proc/meminfo")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("MemAvailable:"))
+                .and_then(|l| l.split_whitespace().nth(1).and_then(|k| k.parse::<f64>().ok()))
+        })
+        .map_or(8.0 * 1024f64.powi(3), |kib| kib * 1024.0)
+}
+
+fn vect<const D: usize>(v: &[f64]) -> Vect<D> {
+    Vect::<D>::from_iterator(v.iter().copied())
+}
+
+/// Builds the engine simulation of a case (dimension `D` must match the case).
+pub fn build<const D: usize>(case: &Case) -> Result<Simulation<D>, RunError> {
+    assert_eq!(case.dimension, D, "build::<{D}> called for a {}D case", case.dimension);
+    let n = &case.numerics;
+    let mut domain = Domain::<D>::new(vect(&case.domain_min), vect(&case.domain_max));
+    for a in 0..D {
+        domain.periodic[a] = case.periodic[a];
+    }
+    let kernel = Kernel::new(D, case.spacing_m, n.re_number_density, n.re_laplacian);
+    let regions: Vec<Region<D>> = case
+        .regions
+        .iter()
+        .map(|r| Region {
+            shape: match &r.shape {
+                RegionShape::Box { min, max } => Shape::Box { min: vect(min), max: vect(max) },
+                RegionShape::Cylinder { base, axis, radius_m, height_m } => {
+                    Shape::Cylinder { base: vect(base), axis: vect(axis), radius: *radius_m, height: *height_m }
+                }
+                RegionShape::Tank { inner_min, inner_max, open_top } => {
+                    Shape::Tank { inner_min: vect(inner_min), inner_max: vect(inner_max), open_top: *open_top }
+                }
+            },
+            role: if r.kind == RegionKind::Fluid { Role::Fluid } else { Role::Wall },
+            material: r.material as u16,
+        })
+        .collect();
+    let estimate = geometry::estimate_count(&domain, case.spacing_m, kernel.re_max(), &regions);
+    let need = estimate * bytes_per_particle(D);
+    let have = available_memory_bytes();
+    if need > 0.8 * have {
+        return Err(RunError::Setup(format!(
+            "spacing {} m would create about {:.3e} particles needing about {:.1} GiB, more than the {:.1} GiB of memory available; use a coarser spacing",
+            case.spacing_m,
+            estimate,
+            need / 1024f64.powi(3),
+            have / 1024f64.powi(3)
+        )));
+    }
+    let particles = geometry::fill(&domain, case.spacing_m, kernel.re_max(), &regions).map_err(|e| {
+        RunError::Setup(match e {
+            GeometryError::OutsideDomain { index } => format!(
+                "region[{index}] ({}) lies outside the domain (tank walls add {:.4} m around the tank)",
+                describe(&case.regions[index].shape),
+                geometry::wall_depth(kernel.re_max(), case.spacing_m).ceil() * case.spacing_m
+            ),
+            GeometryError::NoFluid => "no fluid particle: every fluid region lies inside a wall or outside the domain".into(),
+        })
+    })?;
+    let mut config = Config::new(domain, case.spacing_m);
+    config.kernel = kernel;
+    config.gravity_m_per_s2 = vect(&case.gravity_m_per_s2);
+    config.courant = case.courant;
+    config.max_time_step_s = case.max_time_step_s;
+    config.min_time_step_s = case.min_time_step_s;
+    config.pressure.source_blend = n.source_blend;
+    config.pressure.compressibility_per_pa = n.compressibility_per_pa;
+    config.pressure.solver.relative_tolerance = n.ppe_tolerance;
+    config.pressure.solver.max_iterations = n.ppe_max_iterations;
+    config.pressure.clamp_negative = n.clamp_negative_pressure;
+    config.collision = n.collision.then_some(Collision { distance_ratio: n.collision_distance, restitution: n.restitution });
+    config.free_surface.number_density_ratio = n.surface_number_density_ratio;
+    config.free_surface.neighbour_ratio = n.surface_neighbour_ratio;
+    config.neighbour_skin_ratio = n.neighbour_skin;
+    config.reorder_every = n.reorder_every;
+    config.max_velocity_m_per_s = n.max_velocity_m_per_s;
+    let materials =
+        case.materials.iter().map(|m| Material::newtonian(&m.name, m.density_kg_per_m3, m.viscosity_pa_s)).collect();
+    Ok(Simulation::new(config, particles, materials))
+}
+
+fn describe(s: &RegionShape) -> String {
+    match s {
+        RegionShape::Box { min, max } => format!("box {min:?}..{max:?}"),
+        RegionShape::Cylinder { base, radius_m, height_m, .. } => format!("cylinder at {base:?}, r {radius_m}, h {height_m}"),
+        RegionShape::Tank { inner_min, inner_max, .. } => format!("tank {inner_min:?}..{inner_max:?}"),
+    }
+}
+
+/// Options of a run beyond the case file.
+#[derive(Clone, Debug, Default)]
+pub struct RunOptions {
+    pub out_dir: PathBuf,
+    /// Overrides the case's CSV frame interval.
+    pub csv_every_s: Option<f64>,
+}
+
+/// What the progress display gets after each step.
+pub struct Progress {
+    pub time_s: f64,
+    pub end_time_s: f64,
+    pub step: u64,
+    pub cg_iterations: usize,
+}
+
+/// The content of `summary.json`.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct Summary {
+    pub case: String,
+    pub dimension: usize,
+    pub status: String,
+    pub error: Option<String>,
+    pub particles: usize,
+    pub fluid_particles: usize,
+    pub wall_particles: usize,
+    pub dummy_particles: usize,
+    pub removed_particles: usize,
+    pub steps: u64,
+    pub simulated_time_s: f64,
+    pub wall_time_s: f64,
+    pub particle_steps_per_s: f64,
+    pub mean_cg_iterations: f64,
+    pub max_cg_iterations: usize,
+    pub max_cg_relative_residual: f64,
+    pub unconverged_solves: u64,
+    pub neighbour_list_builds: u64,
+    pub threads: usize,
+    pub vtk_frames: usize,
+    pub csv_frames: usize,
+}
+
+/// Runs a case to its end time, writing every output into `opts.out_dir`.
+pub fn run(case: &Case, opts: &RunOptions, progress: &mut dyn FnMut(&Progress)) -> Result<Summary, RunError> {
+    match case.dimension {
+        2 => run_dim::<2>(case, opts, progress),
+        _ => run_dim::<3>(case, opts, progress),
+    }
+}
+
+struct Outputs {
+    dir: PathBuf,
+    vtk: Vec<(f64, String)>,
+    csv: usize,
+}
+
+fn io_err(path: &Path) -> impl Fn(std::io::Error) -> RunError + '_ {
+    move |e| RunError::Output { path: path.display().to_string(), reason: e.to_string() }
+}
+
+impl Outputs {
+    fn new(dir: &Path, csv: bool) -> Result<Self, RunError> {
+        for sub in [dir.to_path_buf(), dir.join("vtk")].iter().chain(csv.then(|| dir.join("frames")).iter()) {
+            std::fs::create_dir_all(sub).map_err(io_err(sub))?;
+        }
+        if csv {
+            let t = dir.join("frames/times.csv");
+            std::fs::write(&t, "frame,time_s\n").map_err(io_err(&t))?;
+        }
+        Ok(Self { dir: dir.to_path_buf(), vtk: Vec::new(), csv: 0 })
+    }
+
+    fn vtk<const D: usize>(&mut self, sim: &Simulation<D>) -> Result<(), RunError> {
+        let name = format!("frame_{:05}.vtu", self.vtk.len());
+        let path = self.dir.join("vtk").join(&name);
+        vtu::write(&path, &frame(sim)).map_err(io_err(&path))?;
+        self.vtk.push((sim.time_s(), name));
+        // Rewritten after every frame, so that a run that stops early leaves a valid series.
+        let pvd = self.dir.join("vtk/particles.pvd");
+        vtu::write_pvd(&pvd, &self.vtk).map_err(io_err(&pvd))
+    }
+
+    fn csv<const D: usize>(&mut self, sim: &Simulation<D>) -> Result<(), RunError> {
+        let path = self.dir.join(format!("frames/frame_{:05}.csv", self.csv));
+        csv::write(&path, &frame(sim)).map_err(io_err(&path))?;
+        let times = self.dir.join("frames/times.csv");
+        let line = format!("{},{}\n", self.csv, sim.time_s());
+        use std::io::Write;
+        std::fs::OpenOptions::new().append(true).open(&times).and_then(|mut f| f.write_all(line.as_bytes())).map_err(io_err(&times))?;
+        self.csv += 1;
+        Ok(())
+    }
+}
+
+fn frame<const D: usize>(sim: &Simulation<D>) -> Frame<'_, D> {
+    Frame { particles: &sim.particles, materials: &sim.materials, extra: &[] }
+}
+
+fn run_dim<const D: usize>(case: &Case, opts: &RunOptions, progress: &mut dyn FnMut(&Progress)) -> Result<Summary, RunError> {
+    let mut sim = build::<D>(case)?;
+    let csv_every = opts.csv_every_s.or(case.csv_every_s);
+    let vtk_every = case.vtk_every_s.unwrap_or(case.end_time_s / 20.0);
+    let mut out = Outputs::new(&opts.out_dir, csv_every.is_some())?;
+    let p = &sim.particles;
+    let counts = (p.len(), p.count(Kind::Fluid), p.count(Kind::Wall), p.count(Kind::Dummy));
+    let (mut next_vtk, mut next_csv) = (0.0, 0.0);
+    let (mut cg_total, mut cg_max, mut res_max, mut unconverged, mut particle_steps) = (0u64, 0usize, 0.0f64, 0u64, 0f64);
+    let started = Instant::now();
+    let eps = 1e-12 * case.end_time_s;
+    let mut failure = None;
+    loop {
+        let t = sim.time_s();
+        if t + eps >= next_vtk {
+            out.vtk(&sim)?;
+            next_vtk += vtk_every;
+        }
+        if let Some(every) = csv_every
+            && t + eps >= next_csv
+        {
+            out.csv(&sim)?;
+            next_csv += every;
+        }
+        if t + eps >= case.end_time_s {
+            break;
+        }
+        let mut target = next_vtk.min(case.end_time_s);
+        if csv_every.is_some() {
+            target = target.min(next_csv);
+        }
+        let n = sim.particles.len() as f64;
+        match sim.step(target - t) {
+            Ok(r) => {
+                particle_steps += n;
+                cg_total += r.pressure.iterations as u64;
+                cg_max = cg_max.max(r.pressure.iterations);
+                res_max = res_max.max(r.pressure.relative_residual);
+                unconverged += u64::from(!r.pressure.converged);
+                progress(&Progress { time_s: r.time_s, end_time_s: case.end_time_s, step: r.step, cg_iterations: r.pressure.iterations });
+            }
+            Err(e) => {
+                failure = Some(e.to_string());
+                break;
+            }
+        }
+    }
+    let wall = started.elapsed().as_secs_f64();
+    let final_csv = opts.out_dir.join("final.csv");
+    csv::write(&final_csv, &frame(&sim)).map_err(io_err(&final_csv))?;
+    let steps = sim.steps();
+    let summary = Summary {
+        case: case.name.clone(),
+        dimension: D,
+        status: if failure.is_some() { "blew up".into() } else { "completed".into() },
+        error: failure.clone(),
+        particles: counts.0,
+        fluid_particles: counts.1,
+        wall_particles: counts.2,
+        dummy_particles: counts.3,
+        removed_particles: sim.removed(),
+        steps,
+        simulated_time_s: sim.time_s(),
+        wall_time_s: wall,
+        particle_steps_per_s: if wall > 0.0 { particle_steps / wall } else { 0.0 },
+        mean_cg_iterations: if steps > 0 { cg_total as f64 / steps as f64 } else { 0.0 },
+        max_cg_iterations: cg_max,
+        max_cg_relative_residual: res_max,
+        unconverged_solves: unconverged,
+        neighbour_list_builds: sim.neighbour_builds(),
+        threads: rayon::current_num_threads(),
+        vtk_frames: out.vtk.len(),
+        csv_frames: out.csv,
+    };
+    let path = opts.out_dir.join("summary.json");
+    let json = serde_json::to_string_pretty(&summary).map_err(|e| RunError::Output { path: path.display().to_string(), reason: e.to_string() })?;
+    std::fs::write(&path, json + "\n").map_err(io_err(&path))?;
+    match failure {
+        Some(message) => Err(RunError::BlewUp { message, out: opts.out_dir.display().to_string() }),
+        None => Ok(summary),
+    }
+}

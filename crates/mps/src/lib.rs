@@ -1,0 +1,34 @@
+//! `mps` — a Moving Particle Semi-implicit engine (Koshizuka & Oka 1996), generic over the
+//! dimension (`D = 2` or `D = 3`).
+//!
+//! The engine knows particles, materials, walls and the equations of incompressible flow; it
+//! knows nothing of jet grouting. One time step ([`Simulation::step`]) is a short list of
+//! replaceable terms, each in its own file under [`terms`]:
+//!
+//! 1. explicit accelerations ([`terms::ExplicitTerm`]: gravity, viscosity) → predicted velocity
+//!    and position,
+//! 2. collision treatment against clumping ([`terms::collision`]),
+//! 3. number density and free-surface detection ([`terms::free_surface`]),
+//! 4. pressure Poisson equation and pressure-gradient correction ([`terms::pressure`]).
+//!
+//! Conventions: SI units throughout; the last axis is vertical (y in 2D, z in 3D).
+
+pub mod domain;
+pub mod geometry;
+pub mod io;
+pub mod kernel;
+pub mod material;
+pub mod neighbours;
+pub mod operators;
+pub mod particles;
+pub mod simulation;
+pub mod solve;
+pub mod terms;
+pub mod vector;
+
+pub use domain::Domain;
+pub use kernel::Kernel;
+pub use material::Material;
+pub use particles::{Kind, Particles};
+pub use simulation::{Config, Simulation, StepError, StepReport};
+pub use vector::Vect;

@@ -1,0 +1,282 @@
+//! Neighbour search: a uniform cell grid filled by counting sort, and a Verlet list with a
+//! skin that is rebuilt only when some particle has moved more than half the skin.
+//!
+//! The grid spans the domain box, so a mostly empty domain costs one `u32` per cell and
+//! nothing per empty neighbour visit beyond reading two offsets. The list holds, for every
+//! non-dummy particle, all particles closer than `re_max + skin`; operators recompute the
+//! distances from current positions, so the list stays exact while it is valid.
+
+use crate::domain::Domain;
+use crate::particles::Kind;
+use crate::vector::Vect;
+use rayon::prelude::*;
+
+/// Particles per parallel work item; fixed so that results do not depend on the thread count.
+pub const CHUNK: usize = 512;
+
+/// A uniform grid of cells no smaller than the search radius, filled by counting sort.
+#[derive(Clone, Debug)]
+pub struct CellGrid<const D: usize> {
+    origin: [f64; D],
+    cell_size: [f64; D],
+    dims: [usize; D],
+    periodic: [bool; D],
+    /// `cell_start[c]..cell_start[c + 1]` indexes `sorted` for cell `c`.
+    cell_start: Vec<u32>,
+    /// Particle indices ordered by cell.
+    sorted: Vec<u32>,
+    cell_of: Vec<u32>,
+}
+
+impl<const D: usize> Default for CellGrid<D> {
+    fn default() -> Self {
+        Self {
+            origin: [0.0; D],
+            cell_size: [1.0; D],
+            dims: [1; D],
+            periodic: [false; D],
+            cell_start: Vec::new(),
+            sorted: Vec::new(),
+            cell_of: Vec::new(),
+        }
+    }
+}
+
+impl<const D: usize> CellGrid<D> {
+    fn configure(&mut self, domain: &Domain<D>, radius: f64) {
+        for a in 0..D {
+            let extent = (domain.max[a] - domain.min[a]).max(radius);
+            let n = ((extent / radius).floor() as usize).max(1);
+            // Periodic axes need a whole number of cells so that wrapping covers the radius.
+            let size = if domain.periodic[a] { extent / n as f64 } else { radius };
+            self.origin[a] = domain.min[a];
+            self.cell_size[a] = size;
+            self.dims[a] = if domain.periodic[a] { n } else { (extent / size).ceil() as usize + 1 };
+            self.periodic[a] = domain.periodic[a];
+        }
+    }
+
+    fn coords(&self, p: &Vect<D>) -> [usize; D] {
+        let mut c = [0usize; D];
+        for a in 0..D {
+            let k = ((p[a] - self.origin[a]) / self.cell_size[a]).floor();
+            c[a] = (k.max(0.0) as usize).min(self.dims[a] - 1);
+        }
+        c
+    }
+
+    fn linear(&self, c: &[usize; D]) -> usize {
+        let mut idx = 0;
+        for a in (0..D).rev() {
+            idx = idx * self.dims[a] + c[a];
+        }
+        idx
+    }
+
+    /// Counting sort of the particles into cells.
+    fn fill(&mut self, positions: &[Vect<D>]) {
+        let ncells: usize = self.dims.iter().product();
+        let mut cell_of = std::mem::take(&mut self.cell_of);
+        cell_of.clear();
+        cell_of.extend(positions.iter().map(|p| self.linear(&self.coords(p)) as u32));
+        self.cell_of = cell_of;
+        self.cell_start.clear();
+        self.cell_start.resize(ncells + 1, 0);
+        for &c in &self.cell_of {
+            self.cell_start[c as usize + 1] += 1;
+        }
+        for c in 0..ncells {
+            self.cell_start[c + 1] += self.cell_start[c];
+        }
+        self.sorted.resize(positions.len(), 0);
+        let mut cursor = self.cell_start.clone();
+        for (i, &c) in self.cell_of.iter().enumerate() {
+            let slot = &mut cursor[c as usize];
+            self.sorted[*slot as usize] = i as u32;
+            *slot += 1;
+        }
+    }
+
+    /// Calls `f(j)` for every particle in the 3^D cells around `p`.
+    #[inline]
+    fn for_each_near(&self, p: &Vect<D>, mut f: impl FnMut(u32)) {
+        let c = self.coords(p);
+        let stencil = 3usize.pow(D as u32);
+        'cells: for s in 0..stencil {
+            let mut code = s;
+            let mut nc = [0usize; D];
+            for a in 0..D {
+                let off = (code % 3) as isize - 1;
+                code /= 3;
+                let k = c[a] as isize + off;
+                let n = self.dims[a] as isize;
+                nc[a] = if self.periodic[a] {
+                    if n < 3 && off != 0 && (k.rem_euclid(n) as usize == c[a]) {
+                        continue 'cells;
+                    }
+                    k.rem_euclid(n) as usize
+                } else if k < 0 || k >= n {
+                    continue 'cells;
+                } else {
+                    k as usize
+                };
+            }
+            let cell = self.linear(&nc);
+            let (a, b) = (self.cell_start[cell] as usize, self.cell_start[cell + 1] as usize);
+            for &j in &self.sorted[a..b] {
+                f(j);
+            }
+        }
+    }
+
+    /// Particle indices in cell order: the permutation that makes neighbours close in memory.
+    pub fn cell_order(&self) -> &[u32] {
+        &self.sorted
+    }
+}
+
+/// A Verlet neighbour list in compressed-row form.
+#[derive(Clone, Debug, Default)]
+pub struct Neighbours<const D: usize> {
+    radius: f64,
+    skin: f64,
+    anchor: Vec<Vect<D>>,
+    start: Vec<u32>,
+    list: Vec<u32>,
+    grid: CellGrid<D>,
+    valid: bool,
+    builds: u64,
+}
+
+impl<const D: usize> Neighbours<D> {
+    /// A list for operators of radius at most `re_max`, with `skin` of slack (m).
+    pub fn new(re_max: f64, skin: f64) -> Self {
+        Self { radius: re_max + skin, skin, ..Default::default() }
+    }
+
+    /// Indices of the neighbours of `i` (all particles within the list radius at the last
+    /// build; empty for dummy particles).
+    #[inline(always)]
+    pub fn of(&self, i: usize) -> &[u32] {
+        &self.list[self.start[i] as usize..self.start[i + 1] as usize]
+    }
+
+    /// How many times the list has been rebuilt.
+    pub fn builds(&self) -> u64 {
+        self.builds
+    }
+
+    /// Total stored neighbour entries.
+    pub fn entries(&self) -> usize {
+        self.list.len()
+    }
+
+    /// Forces a rebuild at the next [`Neighbours::ensure`] (after particles were added,
+    /// removed or reordered).
+    pub fn invalidate(&mut self) {
+        self.valid = false;
+    }
+
+    /// Rebuilds the list if it is invalid or some particle moved more than half the skin.
+    /// Returns whether it rebuilt.
+    pub fn ensure(&mut self, domain: &Domain<D>, positions: &[Vect<D>], kinds: &[Kind]) -> bool {
+        if self.valid && self.anchor.len() == positions.len() {
+            let half = 0.5 * self.skin;
+            let moved = positions
+                .par_iter()
+                .zip(self.anchor.par_iter())
+                .with_min_len(CHUNK)
+                .any(|(p, a)| domain.delta(a, p).norm_squared() > half * half);
+            if !moved {
+                return false;
+            }
+        }
+        self.build(domain, positions, kinds);
+        true
+    }
+
+    fn build(&mut self, domain: &Domain<D>, positions: &[Vect<D>], kinds: &[Kind]) {
+        self.grid.configure(domain, self.radius);
+        self.grid.fill(positions);
+        let r2 = self.radius * self.radius;
+        let grid = &self.grid;
+        let chunks: Vec<(Vec<u32>, Vec<u32>)> = (0..positions.len())
+            .collect::<Vec<_>>()
+            .par_chunks(CHUNK)
+            .map(|idx| {
+                let mut counts = Vec::with_capacity(idx.len());
+                let mut entries = Vec::new();
+                for &i in idx {
+                    let before = entries.len();
+                    if kinds[i] != Kind::Dummy {
+                        let pi = &positions[i];
+                        grid.for_each_near(pi, |j| {
+                            if j as usize != i
+                                && domain.delta(pi, &positions[j as usize]).norm_squared() < r2
+                            {
+                                entries.push(j);
+                            }
+                        });
+                    }
+                    counts.push((entries.len() - before) as u32);
+                }
+                (counts, entries)
+            })
+            .collect();
+        self.start.clear();
+        self.start.push(0);
+        self.list.clear();
+        for (counts, entries) in chunks {
+            for c in counts {
+                let last = *self.start.last().unwrap();
+                self.start.push(last + c);
+            }
+            self.list.extend_from_slice(&entries);
+        }
+        self.anchor.clear();
+        self.anchor.extend_from_slice(positions);
+        self.valid = true;
+        self.builds += 1;
+    }
+
+    /// The cell order of the last build (see [`CellGrid::cell_order`]).
+    pub fn cell_order(&self) -> &[u32] {
+        self.grid.cell_order()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn brute_force(domain: &Domain<2>, pos: &[Vect<2>], r: f64, i: usize) -> Vec<u32> {
+        (0..pos.len())
+            .filter(|&j| j != i && domain.delta(&pos[i], &pos[j]).norm() < r)
+            .map(|j| j as u32)
+            .collect()
+    }
+
+    #[test]
+    fn list_matches_brute_force_also_across_periodic_axis() {
+        let mut domain = Domain::<2>::new(Vect::<2>::new(0.0, 0.0), Vect::<2>::new(1.0, 0.5));
+        domain.periodic[0] = true;
+        // A deterministic scatter of points.
+        let pos: Vec<Vect<2>> = (0..400)
+            .map(|k| {
+                let x = ((k * 7919) % 1000) as f64 / 1000.0;
+                let y = ((k * 104729) % 500) as f64 / 1000.0;
+                Vect::<2>::new(x, y)
+            })
+            .collect();
+        let kinds = vec![Kind::Fluid; pos.len()];
+        let mut n = Neighbours::<2>::new(0.08, 0.02);
+        assert!(n.ensure(&domain, &pos, &kinds));
+        for i in 0..pos.len() {
+            let mut got = n.of(i).to_vec();
+            got.sort_unstable();
+            assert_eq!(got, brute_force(&domain, &pos, 0.1, i), "particle {i}");
+        }
+        // Unmoved particles keep the list.
+        assert!(!n.ensure(&domain, &pos, &kinds));
+    }
+}

@@ -1,0 +1,89 @@
+//! Particle storage as a structure of arrays, suited to parallel gather loops.
+
+use crate::vector::Vect;
+
+/// What a particle is to the solver.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[repr(u8)]
+pub enum Kind {
+    /// Moves with the flow; carries all terms.
+    Fluid = 0,
+    /// Wall particle: fixed, pressure solved (Koshizuka & Oka 1996).
+    Wall = 1,
+    /// Dummy particle behind a wall: completes the number density only.
+    Dummy = 2,
+}
+
+/// All particles of a run. Every array has one entry per particle; `id` is stable across the
+/// reorderings that keep neighbours close in memory.
+#[derive(Clone, Debug, Default)]
+pub struct Particles<const D: usize> {
+    pub id: Vec<u32>,
+    pub kind: Vec<Kind>,
+    pub material: Vec<u16>,
+    pub position: Vec<Vect<D>>,
+    pub velocity: Vec<Vect<D>>,
+    pub pressure: Vec<f64>,
+    pub number_density: Vec<f64>,
+    pub free_surface: Vec<bool>,
+}
+
+impl<const D: usize> Particles<D> {
+    pub fn len(&self) -> usize {
+        self.position.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.position.is_empty()
+    }
+
+    /// Appends a particle at rest; its id is its index at the time of insertion.
+    pub fn push(&mut self, kind: Kind, material: u16, position: Vect<D>) {
+        self.id.push(self.position.len() as u32);
+        self.kind.push(kind);
+        self.material.push(material);
+        self.position.push(position);
+        self.velocity.push(Vect::<D>::zeros());
+        self.pressure.push(0.0);
+        self.number_density.push(0.0);
+        self.free_surface.push(false);
+    }
+
+    pub fn count(&self, kind: Kind) -> usize {
+        self.kind.iter().filter(|&&k| k == kind).count()
+    }
+
+    /// Reorders every array so that new index `i` holds old particle `order[i]`; entries not
+    /// listed in `order` are dropped.
+    pub fn permute(&mut self, order: &[u32]) {
+        fn apply<T: Clone>(v: &mut Vec<T>, order: &[u32]) {
+            let out: Vec<T> = order.iter().map(|&i| v[i as usize].clone()).collect();
+            *v = out;
+        }
+        apply(&mut self.id, order);
+        apply(&mut self.kind, order);
+        apply(&mut self.material, order);
+        apply(&mut self.position, order);
+        apply(&mut self.velocity, order);
+        apply(&mut self.pressure, order);
+        apply(&mut self.number_density, order);
+        apply(&mut self.free_surface, order);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn permute_reorders_and_drops() {
+        let mut p = Particles::<2>::default();
+        for i in 0..3 {
+            p.push(Kind::Fluid, 0, Vect::<2>::new(i as f64, 0.0));
+        }
+        p.permute(&[2, 0]);
+        assert_eq!(p.id, vec![2, 0]);
+        assert_eq!(p.position[0][0], 2.0);
+        assert_eq!(p.len(), 2);
+    }
+}

@@ -1,0 +1,333 @@
+//! The simulation: state, configuration and the semi-implicit time step.
+
+use crate::domain::Domain;
+use crate::kernel::Kernel;
+use crate::material::Material;
+use crate::neighbours::Neighbours;
+use crate::particles::{Kind, Particles};
+use crate::solve::SolveStats;
+use crate::terms::collision::Collision;
+use crate::terms::free_surface::FreeSurface;
+use crate::terms::gravity::Gravity;
+use crate::terms::pressure::{PressureSettings, PressureSolver};
+use crate::terms::viscosity::ExplicitViscosity;
+use crate::terms::{Context, ExplicitTerm};
+use crate::vector::Vect;
+use rayon::prelude::*;
+
+fn context<'a, const D: usize>(
+    config: &'a Config<D>,
+    materials: &'a [Material],
+    neighbours: &'a Neighbours<D>,
+    dt: f64,
+) -> Context<'a, D> {
+    Context { domain: &config.domain, kernel: &config.kernel, materials, neighbours, dt }
+}
+
+/// Numerical and physical settings of a run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Config<const D: usize> {
+    pub domain: Domain<D>,
+    pub kernel: Kernel,
+    pub gravity_m_per_s2: Vect<D>,
+    /// Courant number C: Δt ≤ C l0 / |u|max.
+    pub courant: f64,
+    pub max_time_step_s: f64,
+    /// A step shorter than this means the run has blown up.
+    pub min_time_step_s: f64,
+    pub pressure: PressureSettings,
+    /// `None` switches the collision treatment off.
+    pub collision: Option<Collision>,
+    pub free_surface: FreeSurface,
+    /// Verlet skin of the neighbour list, in units of l0.
+    pub neighbour_skin_ratio: f64,
+    /// Reorder particles by cell every this many steps (0: never).
+    pub reorder_every: u64,
+    /// A fluid particle faster than this stops the run (blow-up guard).
+    pub max_velocity_m_per_s: f64,
+}
+
+impl<const D: usize> Config<D> {
+    /// Defaults for spacing `l0` in `domain`: re = 2.1 l0 (number density, gradient) and
+    /// 3.1 l0 (Laplacian), as in MPS-Basic; C = 0.2; collision at 0.5 l0 with e = 0.2.
+    pub fn new(domain: Domain<D>, spacing_m: f64) -> Self {
+        let mut gravity = Vect::<D>::zeros();
+        gravity[D - 1] = -9.81;
+        Self {
+            domain,
+            kernel: Kernel::new(D, spacing_m, 2.1, 3.1),
+            gravity_m_per_s2: gravity,
+            courant: 0.2,
+            max_time_step_s: 1e-3,
+            min_time_step_s: 1e-9,
+            pressure: PressureSettings::default(),
+            collision: Some(Collision::default()),
+            free_surface: FreeSurface::default(),
+            neighbour_skin_ratio: 0.3,
+            reorder_every: 25,
+            max_velocity_m_per_s: 500.0,
+        }
+    }
+}
+
+/// Why a run stopped.
+#[derive(Debug, thiserror::Error, Clone, PartialEq)]
+pub enum StepError {
+    #[error("the run blew up at step {step} (t = {time_s:.6} s): particle {id} has a non-finite {what}")]
+    NonFinite { step: u64, time_s: f64, id: u32, what: &'static str },
+    #[error(
+        "the run blew up at step {step} (t = {time_s:.6} s): particle {id} reached {speed_m_per_s:.3e} m/s, above the limit of {limit_m_per_s} m/s"
+    )]
+    Runaway { step: u64, time_s: f64, id: u32, speed_m_per_s: f64, limit_m_per_s: f64 },
+    #[error("the run blew up at step {step} (t = {time_s:.6} s): the time step fell to {dt_s:.3e} s, below the minimum {min_s:.3e} s")]
+    TimeStepTooSmall { step: u64, time_s: f64, dt_s: f64, min_s: f64 },
+    #[error("no fluid particle is left at step {step} (t = {time_s:.6} s)")]
+    NoFluid { step: u64, time_s: f64 },
+}
+
+/// What one step did.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StepReport {
+    pub step: u64,
+    pub time_s: f64,
+    pub dt_s: f64,
+    pub pressure: SolveStats,
+    pub collisions: usize,
+    pub removed: usize,
+    pub max_speed_m_per_s: f64,
+    pub neighbour_rebuilds: u32,
+}
+
+/// A running MPS simulation.
+pub struct Simulation<const D: usize> {
+    pub config: Config<D>,
+    pub particles: Particles<D>,
+    pub materials: Vec<Material>,
+    explicit: Vec<Box<dyn ExplicitTerm<D>>>,
+    pressure: PressureSolver,
+    neighbours: Neighbours<D>,
+    time_s: f64,
+    steps: u64,
+    removed: usize,
+    max_speed: f64,
+    buffer: Vec<Vect<D>>,
+}
+
+impl<const D: usize> Simulation<D> {
+    /// A simulation with the default explicit terms: gravity and explicit viscosity.
+    pub fn new(config: Config<D>, particles: Particles<D>, materials: Vec<Material>) -> Self {
+        let explicit: Vec<Box<dyn ExplicitTerm<D>>> = vec![
+            Box::new(Gravity { acceleration_m_per_s2: config.gravity_m_per_s2 }),
+            Box::new(ExplicitViscosity),
+        ];
+        let skin = config.neighbour_skin_ratio * config.kernel.spacing_m;
+        let neighbours = Neighbours::new(config.kernel.re_max(), skin);
+        let pressure = PressureSolver::new(config.pressure);
+        Self {
+            config,
+            particles,
+            materials,
+            explicit,
+            pressure,
+            neighbours,
+            time_s: 0.0,
+            steps: 0,
+            removed: 0,
+            max_speed: 0.0,
+            buffer: Vec::new(),
+        }
+    }
+
+    /// Replaces the explicit terms (the defaults are gravity and explicit viscosity).
+    pub fn set_explicit_terms(&mut self, terms: Vec<Box<dyn ExplicitTerm<D>>>) {
+        self.explicit = terms;
+    }
+
+    pub fn time_s(&self) -> f64 {
+        self.time_s
+    }
+
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// Particles removed so far because they left the domain.
+    pub fn removed(&self) -> usize {
+        self.removed
+    }
+
+    /// Neighbour-list rebuilds so far.
+    pub fn neighbour_builds(&self) -> u64 {
+        self.neighbours.builds()
+    }
+
+    fn context(&self, dt: f64) -> Context<'_, D> {
+        context(&self.config, &self.materials, &self.neighbours, dt)
+    }
+
+    /// The next time step: Courant limit, the terms' own limits and the user maximum.
+    pub fn next_time_step(&self) -> f64 {
+        let c = &self.config;
+        let mut dt = c.max_time_step_s;
+        if self.max_speed > 0.0 {
+            dt = dt.min(c.courant * c.kernel.spacing_m / self.max_speed);
+        }
+        let ctx = self.context(dt);
+        for t in &self.explicit {
+            if let Some(limit) = t.max_time_step(&ctx, &self.particles) {
+                dt = dt.min(limit);
+            }
+        }
+        dt
+    }
+
+    fn ensure_neighbours(&mut self) -> u32 {
+        let p = &self.particles;
+        self.neighbours.ensure(&self.config.domain, &p.position, &p.kind) as u32
+    }
+
+    /// Advances one step, of at most `max_dt_s` (to land on output times).
+    pub fn step(&mut self, max_dt_s: f64) -> Result<StepReport, StepError> {
+        let dt = self.next_time_step().min(max_dt_s);
+        if dt < self.config.min_time_step_s {
+            return Err(StepError::TimeStepTooSmall {
+                step: self.steps,
+                time_s: self.time_s,
+                dt_s: dt,
+                min_s: self.config.min_time_step_s,
+            });
+        }
+        let mut rebuilds = 0;
+        if self.config.reorder_every > 0 && self.steps % self.config.reorder_every == 0 {
+            self.reorder_by_cell();
+        }
+        rebuilds += self.ensure_neighbours();
+
+        // 1. Explicit terms → predicted velocity and position.
+        let mut acc = std::mem::take(&mut self.buffer);
+        acc.clear();
+        acc.resize(self.particles.len(), Vect::<D>::zeros());
+        {
+            let ctx = self.context(dt);
+            for term in &self.explicit {
+                term.accelerate(&ctx, &self.particles, &mut acc);
+            }
+        }
+        let p = &mut self.particles;
+        p.velocity
+            .par_iter_mut()
+            .zip(p.position.par_iter_mut())
+            .zip(acc.par_iter().zip(p.kind.par_iter()))
+            .for_each(|((u, x), (a, k))| {
+                if *k == Kind::Fluid {
+                    *u += a * dt;
+                    *x += *u * dt;
+                }
+            });
+
+        // 2. Collisions, 3. number density and free surface, 4. pressure.
+        rebuilds += self.ensure_neighbours();
+        let mut collisions = 0;
+        if let Some(col) = self.config.collision {
+            let ctx = context(&self.config, &self.materials, &self.neighbours, dt);
+            collisions = col.apply(&ctx, &mut self.particles, &mut acc);
+        }
+        rebuilds += self.ensure_neighbours();
+        let ctx = context(&self.config, &self.materials, &self.neighbours, dt);
+        self.config.free_surface.detect(&ctx, &mut self.particles);
+        let stats = self.pressure.solve(&ctx, &mut self.particles);
+        self.pressure.correct(&ctx, &mut self.particles, &mut acc);
+        self.buffer = acc;
+
+        self.time_s += dt;
+        self.steps += 1;
+        let removed = self.remove_escaped();
+        self.check()?;
+        Ok(StepReport {
+            step: self.steps,
+            time_s: self.time_s,
+            dt_s: dt,
+            pressure: stats,
+            collisions,
+            removed,
+            max_speed_m_per_s: self.max_speed,
+            neighbour_rebuilds: rebuilds,
+        })
+    }
+
+    fn reorder_by_cell(&mut self) {
+        self.ensure_neighbours();
+        let order = self.neighbours.cell_order().to_vec();
+        self.particles.permute(&order);
+        self.neighbours.invalidate();
+    }
+
+    /// Wraps periodic axes and removes fluid particles that left the domain.
+    fn remove_escaped(&mut self) -> usize {
+        let domain = &self.config.domain;
+        if domain.has_periodic_axis() {
+            self.particles.position.par_iter_mut().for_each(|x| domain.wrap(x));
+        }
+        let p = &self.particles;
+        let keep: Vec<u32> = (0..p.len() as u32)
+            .filter(|&i| domain.contains(&p.position[i as usize]))
+            .collect();
+        let gone = p.len() - keep.len();
+        if gone > 0 {
+            self.particles.permute(&keep);
+            self.neighbours.invalidate();
+            self.removed += gone;
+        }
+        gone
+    }
+
+    /// Blow-up guard; also records the largest fluid speed for the next Courant limit.
+    fn check(&mut self) -> Result<(), StepError> {
+        let p = &self.particles;
+        let (step, time_s) = (self.steps, self.time_s);
+        let worst = (0..p.len())
+            .into_par_iter()
+            .filter(|&i| p.kind[i] == Kind::Fluid)
+            .map(|i| (p.velocity[i].norm(), i))
+            .reduce(|| (0.0, usize::MAX), |a, b| if b.0 > a.0 || b.0.is_nan() { b } else { a });
+        if worst.1 == usize::MAX {
+            return Err(StepError::NoFluid { step, time_s });
+        }
+        let id = p.id[worst.1];
+        let bad = |v: &Vect<D>| !v.iter().all(|x| x.is_finite());
+        if let Some(i) = (0..p.len()).find(|&i| bad(&p.position[i]) || bad(&p.velocity[i])) {
+            return Err(StepError::NonFinite { step, time_s, id: p.id[i], what: "position or velocity" });
+        }
+        if let Some(i) = (0..p.len()).find(|&i| !p.pressure[i].is_finite()) {
+            return Err(StepError::NonFinite { step, time_s, id: p.id[i], what: "pressure" });
+        }
+        if worst.0 > self.config.max_velocity_m_per_s {
+            return Err(StepError::Runaway {
+                step,
+                time_s,
+                id,
+                speed_m_per_s: worst.0,
+                limit_m_per_s: self.config.max_velocity_m_per_s,
+            });
+        }
+        self.max_speed = worst.0;
+        Ok(())
+    }
+
+    /// Kinetic and potential energy of the fluid (J per metre in 2D, J in 3D), with particle
+    /// mass ρ l0^D and potential measured from the domain floor.
+    pub fn fluid_energy(&self) -> (f64, f64) {
+        let p = &self.particles;
+        let vol = self.config.kernel.spacing_m.powi(D as i32);
+        let g = self.config.gravity_m_per_s2;
+        let (mut kinetic, mut potential) = (0.0, 0.0);
+        for i in 0..p.len() {
+            if p.kind[i] == Kind::Fluid {
+                let m = self.materials[p.material[i] as usize].density_kg_per_m3 * vol;
+                kinetic += 0.5 * m * p.velocity[i].norm_squared();
+                potential -= m * g.dot(&(p.position[i] - self.config.domain.min));
+            }
+        }
+        (kinetic, potential)
+    }
+}

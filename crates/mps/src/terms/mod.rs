@@ -1,0 +1,63 @@
+//! The physical terms of the time step, each behind a small interface so that a new law
+//! (a rheology, surface tension, another pressure solver) goes into one file.
+
+pub mod collision;
+pub mod free_surface;
+pub mod gravity;
+pub mod pressure;
+pub mod viscosity;
+
+use crate::domain::Domain;
+use crate::kernel::Kernel;
+use crate::material::Material;
+use crate::neighbours::Neighbours;
+use crate::particles::{Kind, Particles};
+use crate::vector::Vect;
+
+/// What every term may read during a step.
+pub struct Context<'a, const D: usize> {
+    pub domain: &'a Domain<D>,
+    pub kernel: &'a Kernel,
+    pub materials: &'a [Material],
+    pub neighbours: &'a Neighbours<D>,
+    /// The time step (s).
+    pub dt: f64,
+}
+
+impl<const D: usize> Context<'_, D> {
+    /// Density of particle `j` as seen from particle `i` in pair terms: a wall takes the
+    /// density of the fluid it touches, so that walls do not change the fluid's pressure.
+    #[inline(always)]
+    fn pair_density(&self, p: &Particles<D>, i: usize, j: usize) -> f64 {
+        let own = |k: usize| self.materials[p.material[k] as usize].density_kg_per_m3;
+        match (p.kind[i], p.kind[j]) {
+            (Kind::Fluid, Kind::Fluid) | (Kind::Wall | Kind::Dummy, Kind::Wall | Kind::Dummy) => {
+                own(j)
+            }
+            (Kind::Fluid, _) => own(i),
+            (_, Kind::Fluid) => own(j),
+        }
+    }
+
+    /// The interface density of a pair, (ρ_i + ρ_j)/2 with walls seen as the fluid they touch;
+    /// symmetric in i and j.
+    #[inline(always)]
+    pub fn interface_density(&self, p: &Particles<D>, i: usize, j: usize) -> f64 {
+        0.5 * (self.pair_density(p, i, j) + self.pair_density(p, j, i))
+    }
+
+    pub fn density(&self, p: &Particles<D>, i: usize) -> f64 {
+        self.materials[p.material[i] as usize].density_kg_per_m3
+    }
+}
+
+/// An explicit acceleration (gravity, explicit viscosity, surface tension): adds to `acc`
+/// for fluid particles, from the state at the start of the step.
+pub trait ExplicitTerm<const D: usize>: Send + Sync {
+    fn name(&self) -> &'static str;
+    fn accelerate(&self, ctx: &Context<D>, p: &Particles<D>, acc: &mut [Vect<D>]);
+    /// The largest stable time step this term allows (s), if it limits one.
+    fn max_time_step(&self, _ctx: &Context<D>, _p: &Particles<D>) -> Option<f64> {
+        None
+    }
+}

@@ -1,0 +1,171 @@
+//! Pressure: the pressure Poisson equation (PPE) and the pressure-gradient correction.
+//!
+//! The PPE is written for several densities, ∇·(∇p/ρ) − α p/Δt² = RHS, with the mixed
+//! source term of Tanaka & Masunaga (2010), J. Comput. Phys. 229, 4279–4290:
+//!
+//! RHS_i = (1 − γ)/Δt ⟨∇·u*⟩_i − γ/Δt² (n*_i − n0)/n0,
+//!
+//! and the weak-compressibility term α p/Δt² of Ikeda et al. (2001). The pair coefficient
+//! uses the interface density 2/(ρ_i + ρ_j) (Shakibaeinia & Jin 2012), which keeps the matrix
+//! symmetric; free-surface particles are Dirichlet (p = 0) and dummy particles are left out.
+//! The gradient is Koshizuka's minimum-pressure form:
+//! ⟨∇p⟩_i = (D/n0) Σ_j (p_j − p̂_i) r_ij/|r_ij|² w_ij, with p̂_i the least pressure around i.
+
+use super::Context;
+use crate::operators::{divergence, for_each_within};
+use crate::neighbours::CHUNK;
+use crate::particles::{Kind, Particles};
+use crate::solve::{Csr, Pcg, SolveStats, SolverSettings};
+use crate::vector::Vect;
+use rayon::prelude::*;
+
+/// Settings of the pressure solve.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PressureSettings {
+    /// γ of the mixed source term (0: divergence only; 1: number density only).
+    pub source_blend: f64,
+    /// α, compressibility (1/Pa): regularises enclosed fluid, adds a small diagonal.
+    pub compressibility_per_pa: f64,
+    pub solver: SolverSettings,
+    /// Set negative pressures to zero after the solve (suppresses tensile clumping).
+    pub clamp_negative: bool,
+}
+
+impl Default for PressureSettings {
+    fn default() -> Self {
+        Self {
+            source_blend: 0.01,
+            compressibility_per_pa: 0.45e-9,
+            solver: SolverSettings { relative_tolerance: 1e-6, max_iterations: 2000 },
+            clamp_negative: true,
+        }
+    }
+}
+
+/// The pressure solver with its buffers, kept between steps.
+#[derive(Default)]
+pub struct PressureSolver {
+    pub settings: PressureSettings,
+    matrix: Csr,
+    pcg: Pcg,
+    row_of: Vec<u32>,
+    unknowns: Vec<u32>,
+    rhs: Vec<f64>,
+    solution: Vec<f64>,
+}
+
+const NO_ROW: u32 = u32::MAX;
+
+impl PressureSolver {
+    pub fn new(settings: PressureSettings) -> Self {
+        Self { settings, ..Default::default() }
+    }
+
+    /// Rows of the last solve.
+    pub fn unknowns(&self) -> usize {
+        self.unknowns.len()
+    }
+
+    /// Assembles and solves the PPE at the predicted state; writes `p.pressure`.
+    /// Needs number densities and surface flags of the predicted state.
+    pub fn solve<const D: usize>(&mut self, ctx: &Context<D>, p: &mut Particles<D>) -> SolveStats {
+        self.number_unknowns(p);
+        self.assemble(ctx, p);
+        let s = self.settings;
+        self.solution.clear();
+        self.solution.extend(self.unknowns.iter().map(|&i| p.pressure[i as usize].max(0.0)));
+        let stats = self.pcg.solve(&self.matrix, &self.rhs, &mut self.solution, s.solver);
+        let (row_of, sol) = (&self.row_of, &self.solution);
+        p.pressure.par_iter_mut().enumerate().with_min_len(CHUNK).for_each(|(i, pi)| {
+            let r = row_of[i];
+            *pi = if r == NO_ROW { 0.0 } else { sol[r as usize] };
+            if s.clamp_negative && *pi < 0.0 {
+                *pi = 0.0;
+            }
+        });
+        stats
+    }
+
+    fn number_unknowns<const D: usize>(&mut self, p: &Particles<D>) {
+        self.row_of.clear();
+        self.unknowns.clear();
+        for i in 0..p.len() {
+            if p.kind[i] != Kind::Dummy && !p.free_surface[i] {
+                self.row_of.push(self.unknowns.len() as u32);
+                self.unknowns.push(i as u32);
+            } else {
+                self.row_of.push(NO_ROW);
+            }
+        }
+    }
+
+    fn assemble<const D: usize>(&mut self, ctx: &Context<D>, p: &Particles<D>) {
+        let k = ctx.kernel;
+        let re_lap = k.re_lap;
+        let lap = k.laplacian_coefficient();
+        let dt = ctx.dt;
+        let gamma = self.settings.source_blend;
+        let shift = self.settings.compressibility_per_pa / (dt * dt);
+        let (row_of, unknowns) = (&self.row_of, &self.unknowns);
+        self.matrix.assemble(unknowns.len(), |row, cols, vals| {
+            let i = unknowns[row] as usize;
+            let mut diag = shift;
+            let diag_at = cols.len();
+            cols.push(row as u32);
+            vals.push(0.0);
+            for_each_within(ctx.domain, ctx.neighbours, &p.position, i, re_lap, |j, _, _, w| {
+                if p.kind[j] != Kind::Dummy {
+                    let a = lap * w / ctx.interface_density(p, i, j);
+                    diag += a;
+                    if row_of[j] != NO_ROW {
+                        cols.push(row_of[j]);
+                        vals.push(-a);
+                    }
+                }
+            });
+            vals[diag_at] = diag;
+        });
+        self.rhs.clear();
+        self.rhs.par_extend(unknowns.par_iter().with_min_len(CHUNK).map(|&i| {
+            let i = i as usize;
+            let div = divergence(ctx.domain, k, ctx.neighbours, &p.position, &p.velocity, i);
+            let compression = (p.number_density[i] - k.n0) / k.n0;
+            -(1.0 - gamma) / dt * div + gamma / (dt * dt) * compression
+        }));
+    }
+
+    /// Corrects fluid velocities and positions with the minimum-pressure gradient:
+    /// u += −Δt ∇p/ρ, x += −Δt² ∇p/ρ.
+    pub fn correct<const D: usize>(&self, ctx: &Context<D>, p: &mut Particles<D>, acc: &mut Vec<Vect<D>>) {
+        let re = ctx.kernel.re_n;
+        let coef = ctx.kernel.gradient_coefficient();
+        acc.clear();
+        acc.resize(p.len(), Vect::<D>::zeros());
+        let pp = &*p;
+        acc.par_iter_mut().enumerate().with_min_len(CHUNK).for_each(|(i, a)| {
+            if pp.kind[i] != Kind::Fluid {
+                return;
+            }
+            let mut pmin = pp.pressure[i];
+            for_each_within(ctx.domain, ctx.neighbours, &pp.position, i, re, |j, _, _, _| {
+                if pp.kind[j] != Kind::Dummy {
+                    pmin = pmin.min(pp.pressure[j]);
+                }
+            });
+            let mut g = Vect::<D>::zeros();
+            for_each_within(ctx.domain, ctx.neighbours, &pp.position, i, re, |j, r, r2, w| {
+                if pp.kind[j] != Kind::Dummy {
+                    g += r * ((pp.pressure[j] - pmin) / r2 * w / ctx.interface_density(pp, i, j));
+                }
+            });
+            *a = -g * coef;
+        });
+        let dt = ctx.dt;
+        p.velocity.par_iter_mut().zip(p.position.par_iter_mut()).zip(acc.par_iter()).for_each(
+            |((u, x), a)| {
+                *u += a * dt;
+                *x += a * (dt * dt);
+            },
+        );
+    }
+}
