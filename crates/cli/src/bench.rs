@@ -3,31 +3,43 @@
 
 use jetgrout::case::Case;
 use jetgrout::cases;
-use jetgrout::run::{RunOptions, run};
+use jetgrout::run::{self as runner, RunOptions};
 
 /// (embedded case, spacing in m, simulated seconds).
 const RUNS: &[(&str, f64, f64)] = &[
-    ("dam-break", 0.01, 0.2),
-    ("dam-break", 0.003, 0.02),
+    ("dam-break", 0.006, 0.05),
+    ("dam-break", 0.0018, 0.005),
     ("dam-break-3d", 0.0125, 0.02),
     ("dam-break-3d", 0.0075, 0.005),
 ];
 
 pub fn run(quick: bool) -> Result<(), String> {
     println!("threads: {}", rayon::current_num_threads());
-    println!("{:14} {:>10} {:>10} {:>7} {:>14} {:>8} {:>7}", "case", "spacing_m", "particles", "steps", "particle-st/s", "CG mean", "CG max");
+    println!(
+        "{:14} {:>10} {:>10} {:>7} {:>14} {:>8} {:>7}",
+        "case", "spacing_m", "particles", "steps", "particle-st/s", "CG mean", "CG max"
+    );
     let dir = std::env::temp_dir().join(format!("jetgrout-bench-{}", std::process::id()));
-    for &(name, spacing, end) in RUNS.iter().filter(|r| !quick || r.1 >= 0.01) {
+    for &(name, spacing, end) in RUNS.iter().filter(|r| !quick || r.1 >= 0.006) {
         let text = cases::find(name).ok_or_else(|| format!("no embedded case {name}"))?;
         let mut case = Case::from_toml(text, name).map_err(|e| e.to_string())?;
         case.spacing_m = spacing;
         case.end_time_s = if quick { end / 10.0 } else { end };
         case.vtk_every_s = Some(case.end_time_s * 2.0);
-        let opts = RunOptions { out_dir: dir.join(format!("{name}-{spacing}")), csv_every_s: None };
-        let s = run(&case, &opts, &mut |_| {}).map_err(|e| e.to_string())?;
+        let opts = RunOptions {
+            out_dir: dir.join(format!("{name}-{spacing}")),
+            csv_every_s: None,
+        };
+        let s = runner::run(&case, &opts, &mut |_| {}).map_err(|e| e.to_string())?;
         println!(
             "{:14} {:>10} {:>10} {:>7} {:>14.3e} {:>8.1} {:>7}",
-            name, spacing, s.particles, s.steps, s.particle_steps_per_s, s.mean_cg_iterations, s.max_cg_iterations
+            name,
+            spacing,
+            s.particles,
+            s.steps,
+            s.particle_steps_per_s,
+            s.mean_cg_iterations,
+            s.max_cg_iterations
         );
     }
     std::fs::remove_dir_all(&dir).ok();

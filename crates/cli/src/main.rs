@@ -12,7 +12,11 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "jetgrout", version, about = "Jet grouting simulator on an MPS particle engine")]
+#[command(
+    name = "jetgrout",
+    version,
+    about = "Jet grouting simulator on an MPS particle engine"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
@@ -68,7 +72,14 @@ enum CaseAction {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    match execute(cli.command.unwrap_or(Command::Run { case: None, args: RunArgs { out: None, csv_every: None, quiet: false } })) {
+    match execute(cli.command.unwrap_or(Command::Run {
+        case: None,
+        args: RunArgs {
+            out: None,
+            csv_every: None,
+            quiet: false,
+        },
+    })) {
         Ok(()) => ExitCode::SUCCESS,
         Err(message) => {
             eprintln!("error: {message}");
@@ -78,8 +89,12 @@ fn main() -> ExitCode {
 }
 
 fn embedded(name: &str) -> Result<Case, String> {
-    let text = cases::find(name)
-        .ok_or_else(|| format!("no embedded case \"{name}\" (available: {})", cases::names().join(", ")))?;
+    let text = cases::find(name).ok_or_else(|| {
+        format!(
+            "no embedded case \"{name}\" (available: {})",
+            cases::names().join(", ")
+        )
+    })?;
     Case::from_toml(text, name).map_err(|e| e.to_string())
 }
 
@@ -93,15 +108,23 @@ fn execute(command: Command) -> Result<(), String> {
             run_case(&case, &args)
         }
         Command::Demo { name, args } => run_case(&embedded(&name)?, &args),
-        Command::Case { action: CaseAction::List } => {
+        Command::Case {
+            action: CaseAction::List,
+        } => {
             for name in cases::names() {
                 println!("{name:16} {}", embedded(name)?.description);
             }
             Ok(())
         }
-        Command::Case { action: CaseAction::Show { name } } => {
-            let text = cases::find(&name)
-                .ok_or_else(|| format!("no embedded case \"{name}\" (available: {})", cases::names().join(", ")))?;
+        Command::Case {
+            action: CaseAction::Show { name },
+        } => {
+            let text = cases::find(&name).ok_or_else(|| {
+                format!(
+                    "no embedded case \"{name}\" (available: {})",
+                    cases::names().join(", ")
+                )
+            })?;
             print!("{text}");
             Ok(())
         }
@@ -113,18 +136,33 @@ fn run_case(case: &Case, args: &RunArgs) -> Result<(), String> {
     if let Some(s) = args.csv_every
         && !(s > 0.0 && s.is_finite())
     {
-        return Err(format!("--csv-every must be a positive number of seconds, got {s}"));
+        return Err(format!(
+            "--csv-every must be a positive number of seconds, got {s}"
+        ));
     }
-    let out = args.out.clone().unwrap_or_else(|| PathBuf::from("out").join(&case.name));
-    let opts = RunOptions { out_dir: out.clone(), csv_every_s: args.csv_every };
-    let bar = if args.quiet { ProgressBar::hidden() } else { ProgressBar::new(1000) };
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out").join(&case.name));
+    let opts = RunOptions {
+        out_dir: out.clone(),
+        csv_every_s: args.csv_every,
+    };
+    let bar = if args.quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(1000)
+    };
     bar.set_style(
         ProgressStyle::with_template("{spinner} [{elapsed_precise}] {wide_bar} {msg} ETA {eta}")
             .map_err(|e| e.to_string())?,
     );
     let mut update = |p: &Progress| {
         bar.set_position((1000.0 * p.time_s / p.end_time_s) as u64);
-        bar.set_message(format!("t = {:.4}/{} s, step {}, CG {}", p.time_s, p.end_time_s, p.step, p.cg_iterations));
+        bar.set_message(format!(
+            "t = {:.4}/{} s, step {}, CG {}",
+            p.time_s, p.end_time_s, p.step, p.cg_iterations
+        ));
     };
     let result = run(case, &opts, &mut update);
     bar.finish_and_clear();

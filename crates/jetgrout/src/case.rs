@@ -12,9 +12,17 @@ pub enum CaseError {
     #[error("cannot read case file {path}: {reason}")]
     Read { path: String, reason: String },
     #[error("{source_name}: {message}")]
-    Syntax { source_name: String, message: String },
+    Syntax {
+        source_name: String,
+        message: String,
+    },
     #[error("{source_name}:{line}: `{key}`: {message}")]
-    Invalid { source_name: String, key: String, line: usize, message: String },
+    Invalid {
+        source_name: String,
+        key: String,
+        line: usize,
+        message: String,
+    },
 }
 
 type Q = Spanned<Quantity>;
@@ -35,7 +43,7 @@ struct RawCase {
     numerics: RawNumerics,
     #[serde(default)]
     output: RawOutput,
-    materials: Spanned<BTreeMap<String, RawMaterial>>,
+    materials: BTreeMap<String, RawMaterial>,
     #[serde(rename = "region")]
     regions: Spanned<Vec<Spanned<RawRegion>>>,
 }
@@ -108,9 +116,21 @@ struct RawRegion {
 /// The geometry of a region, in SI units.
 #[derive(Clone, Debug, PartialEq)]
 pub enum RegionShape {
-    Box { min: Vec<f64>, max: Vec<f64> },
-    Cylinder { base: Vec<f64>, axis: Vec<f64>, radius_m: f64, height_m: f64 },
-    Tank { inner_min: Vec<f64>, inner_max: Vec<f64>, open_top: bool },
+    Box {
+        min: Vec<f64>,
+        max: Vec<f64>,
+    },
+    Cylinder {
+        base: Vec<f64>,
+        axis: Vec<f64>,
+        radius_m: f64,
+        height_m: f64,
+    },
+    Tank {
+        inner_min: Vec<f64>,
+        inner_max: Vec<f64>,
+        open_top: bool,
+    },
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -207,11 +227,24 @@ struct Checker<'a> {
 
 impl Checker<'_> {
     fn line(&self, span: std::ops::Range<usize>) -> usize {
-        self.source[..span.start.min(self.source.len())].matches('\n').count() + 1
+        self.source[..span.start.min(self.source.len())]
+            .matches('\n')
+            .count()
+            + 1
     }
 
-    fn err<T>(&self, key: &str, span: std::ops::Range<usize>, message: impl Into<String>) -> Result<T, CaseError> {
-        Err(CaseError::Invalid { source_name: self.name.into(), key: key.into(), line: self.line(span), message: message.into() })
+    fn err<T>(
+        &self,
+        key: &str,
+        span: std::ops::Range<usize>,
+        message: impl Into<String>,
+    ) -> Result<T, CaseError> {
+        Err(CaseError::Invalid {
+            source_name: self.name.into(),
+            key: key.into(),
+            line: self.line(span),
+            message: message.into(),
+        })
     }
 
     fn q(&self, key: &str, q: &Q, dim: Dimension) -> Result<f64, CaseError> {
@@ -224,18 +257,51 @@ impl Checker<'_> {
 
     fn positive(&self, key: &str, q: &Q, dim: Dimension) -> Result<f64, CaseError> {
         let v = self.q(key, q, dim)?;
-        if v > 0.0 { Ok(v) } else { self.err(key, q.span(), format!("must be positive, got {v}")) }
+        if v > 0.0 {
+            Ok(v)
+        } else {
+            self.err(key, q.span(), format!("must be positive, got {v}"))
+        }
     }
 
-    fn opt(&self, key: &str, q: &Option<Q>, dim: Dimension, default: f64, lo: f64, hi: f64) -> Result<f64, CaseError> {
+    fn opt(
+        &self,
+        key: &str,
+        q: &Option<Q>,
+        dim: Dimension,
+        default: f64,
+        lo: f64,
+        hi: f64,
+    ) -> Result<f64, CaseError> {
         let Some(q) = q else { return Ok(default) };
         let v = self.q(key, q, dim)?;
-        if v < lo || v > hi { self.err(key, q.span(), format!("{v} is outside the allowed range [{lo}, {hi}]")) } else { Ok(v) }
+        if v < lo || v > hi {
+            self.err(
+                key,
+                q.span(),
+                format!("{v} is outside the allowed range [{lo}, {hi}]"),
+            )
+        } else {
+            Ok(v)
+        }
     }
 
-    fn vector(&self, key: &str, v: &Spanned<Vec<Quantity>>, dim: usize, unit: Dimension) -> Result<Vec<f64>, CaseError> {
+    fn vector(
+        &self,
+        key: &str,
+        v: &Spanned<Vec<Quantity>>,
+        dim: usize,
+        unit: Dimension,
+    ) -> Result<Vec<f64>, CaseError> {
         if v.get_ref().len() != dim {
-            return self.err(key, v.span(), format!("needs {dim} components for a {dim}D case, got {}", v.get_ref().len()));
+            return self.err(
+                key,
+                v.span(),
+                format!(
+                    "needs {dim} components for a {dim}D case, got {}",
+                    v.get_ref().len()
+                ),
+            );
         }
         v.get_ref()
             .iter()
@@ -251,8 +317,10 @@ impl Checker<'_> {
 impl Case {
     /// Reads a case file from disk.
     pub fn from_file(path: &std::path::Path) -> Result<Case, CaseError> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| CaseError::Read { path: path.display().to_string(), reason: e.to_string() })?;
+        let text = std::fs::read_to_string(path).map_err(|e| CaseError::Read {
+            path: path.display().to_string(),
+            reason: e.to_string(),
+        })?;
         Case::from_toml(&text, &path.display().to_string())
     }
 
@@ -262,64 +330,206 @@ impl Case {
             source_name: source_name.into(),
             message: e.to_string().trim_end().replace('\n', "\n  "),
         })?;
-        let c = Checker { source: text, name: source_name };
+        let c = Checker {
+            source: text,
+            name: source_name,
+        };
         let dimension = *raw.dimension.get_ref() as usize;
         if dimension != 2 && dimension != 3 {
-            return c.err("dimension", raw.dimension.span(), format!("must be 2 or 3, got {dimension}"));
+            return c.err(
+                "dimension",
+                raw.dimension.span(),
+                format!("must be 2 or 3, got {dimension}"),
+            );
         }
         let spacing_m = c.positive("spacing", &raw.spacing, Dimension::Length)?;
         let end_time_s = c.positive("end_time", &raw.end_time, Dimension::Time)?;
         let gravity_m_per_s2 = match &raw.gravity {
             Some(g) => c.vector("gravity", g, dimension, Dimension::Acceleration)?,
-            None => (0..dimension).map(|a| if a == dimension - 1 { -9.81 } else { 0.0 }).collect(),
+            None => (0..dimension)
+                .map(|a| if a == dimension - 1 { -9.81 } else { 0.0 })
+                .collect(),
         };
         let domain_min = c.vector("domain.min", &raw.domain.min, dimension, Dimension::Length)?;
         let domain_max = c.vector("domain.max", &raw.domain.max, dimension, Dimension::Length)?;
         if let Some(a) = (0..dimension).find(|&a| domain_max[a] <= domain_min[a]) {
-            return c.err("domain.max", raw.domain.max.span(), format!("component {a} must exceed domain.min ({} ≤ {})", domain_max[a], domain_min[a]));
+            return c.err(
+                "domain.max",
+                raw.domain.max.span(),
+                format!(
+                    "component {a} must exceed domain.min ({} ≤ {})",
+                    domain_max[a], domain_min[a]
+                ),
+            );
         }
-        let periodic = raw.domain.periodic.clone().unwrap_or_else(|| vec![false; dimension]);
+        let periodic = raw
+            .domain
+            .periodic
+            .clone()
+            .unwrap_or_else(|| vec![false; dimension]);
         if periodic.len() != dimension {
-            return c.err("domain.periodic", raw.domain.min.span(), format!("needs {dimension} entries"));
+            return c.err(
+                "domain.periodic",
+                raw.domain.min.span(),
+                format!("needs {dimension} entries"),
+            );
         }
         let t = &raw.time;
-        let max_time_step_s = c.opt("time.max_step", &t.max_step, Dimension::Time, 1e-3, 1e-12, 10.0)?;
-        let min_time_step_s = c.opt("time.min_step", &t.min_step, Dimension::Time, 1e-9, 0.0, max_time_step_s)?;
-        let courant = c.opt("time.courant", &t.courant, Dimension::Dimensionless, 0.2, 1e-4, 1.0)?;
+        let max_time_step_s = c.opt(
+            "time.max_step",
+            &t.max_step,
+            Dimension::Time,
+            1e-3,
+            1e-12,
+            10.0,
+        )?;
+        let min_time_step_s = c.opt(
+            "time.min_step",
+            &t.min_step,
+            Dimension::Time,
+            1e-9,
+            0.0,
+            max_time_step_s,
+        )?;
+        let courant = c.opt(
+            "time.courant",
+            &t.courant,
+            Dimension::Dimensionless,
+            0.2,
+            1e-4,
+            1.0,
+        )?;
         let n = &raw.numerics;
         let d = Numerics::default();
-        let re_number_density = c.opt("numerics.re_number_density", &n.re_number_density, Dimension::Dimensionless, d.re_number_density, 1.5, 5.0)?;
+        let re_number_density = c.opt(
+            "numerics.re_number_density",
+            &n.re_number_density,
+            Dimension::Dimensionless,
+            d.re_number_density,
+            1.5,
+            5.0,
+        )?;
         let numerics = Numerics {
             re_number_density,
-            re_laplacian: c.opt("numerics.re_laplacian", &n.re_laplacian, Dimension::Dimensionless, d.re_laplacian, 1.5, 6.0)?,
-            source_blend: c.opt("numerics.source_blend", &n.source_blend, Dimension::Dimensionless, d.source_blend, 0.0, 1.0)?,
-            compressibility_per_pa: c.opt("numerics.compressibility", &n.compressibility, Dimension::Compressibility, d.compressibility_per_pa, 0.0, 1e-3)?,
-            ppe_tolerance: c.opt("numerics.ppe_tolerance", &n.ppe_tolerance, Dimension::Dimensionless, d.ppe_tolerance, 1e-14, 0.1)?,
+            re_laplacian: c.opt(
+                "numerics.re_laplacian",
+                &n.re_laplacian,
+                Dimension::Dimensionless,
+                d.re_laplacian,
+                1.5,
+                6.0,
+            )?,
+            source_blend: c.opt(
+                "numerics.source_blend",
+                &n.source_blend,
+                Dimension::Dimensionless,
+                d.source_blend,
+                0.0,
+                1.0,
+            )?,
+            compressibility_per_pa: c.opt(
+                "numerics.compressibility",
+                &n.compressibility,
+                Dimension::Compressibility,
+                d.compressibility_per_pa,
+                0.0,
+                1e-3,
+            )?,
+            ppe_tolerance: c.opt(
+                "numerics.ppe_tolerance",
+                &n.ppe_tolerance,
+                Dimension::Dimensionless,
+                d.ppe_tolerance,
+                1e-14,
+                0.1,
+            )?,
             ppe_max_iterations: match &n.ppe_max_iterations {
-                Some(v) if *v.get_ref() == 0 => return c.err("numerics.ppe_max_iterations", v.span(), "must be at least 1"),
+                Some(v) if *v.get_ref() == 0 => {
+                    return c.err(
+                        "numerics.ppe_max_iterations",
+                        v.span(),
+                        "must be at least 1",
+                    );
+                }
                 Some(v) => *v.get_ref() as usize,
                 None => d.ppe_max_iterations,
             },
-            clamp_negative_pressure: n.clamp_negative_pressure.unwrap_or(d.clamp_negative_pressure),
+            clamp_negative_pressure: n
+                .clamp_negative_pressure
+                .unwrap_or(d.clamp_negative_pressure),
             collision: n.collision.unwrap_or(d.collision),
-            collision_distance: c.opt("numerics.collision_distance", &n.collision_distance, Dimension::Dimensionless, d.collision_distance, 0.0, 1.0)?,
-            restitution: c.opt("numerics.restitution", &n.restitution, Dimension::Dimensionless, d.restitution, 0.0, 1.0)?,
-            surface_number_density_ratio: c.opt("numerics.surface_number_density_ratio", &n.surface_number_density_ratio, Dimension::Dimensionless, d.surface_number_density_ratio, 0.5, 1.0)?,
-            surface_neighbour_ratio: c.opt("numerics.surface_neighbour_ratio", &n.surface_neighbour_ratio, Dimension::Dimensionless, d.surface_neighbour_ratio, 0.0, 1.0)?,
-            neighbour_skin: c.opt("numerics.neighbour_skin", &n.neighbour_skin, Dimension::Dimensionless, d.neighbour_skin, 0.0, 2.0)?,
+            collision_distance: c.opt(
+                "numerics.collision_distance",
+                &n.collision_distance,
+                Dimension::Dimensionless,
+                d.collision_distance,
+                0.0,
+                1.0,
+            )?,
+            restitution: c.opt(
+                "numerics.restitution",
+                &n.restitution,
+                Dimension::Dimensionless,
+                d.restitution,
+                0.0,
+                1.0,
+            )?,
+            surface_number_density_ratio: c.opt(
+                "numerics.surface_number_density_ratio",
+                &n.surface_number_density_ratio,
+                Dimension::Dimensionless,
+                d.surface_number_density_ratio,
+                0.5,
+                1.0,
+            )?,
+            surface_neighbour_ratio: c.opt(
+                "numerics.surface_neighbour_ratio",
+                &n.surface_neighbour_ratio,
+                Dimension::Dimensionless,
+                d.surface_neighbour_ratio,
+                0.0,
+                1.0,
+            )?,
+            neighbour_skin: c.opt(
+                "numerics.neighbour_skin",
+                &n.neighbour_skin,
+                Dimension::Dimensionless,
+                d.neighbour_skin,
+                0.0,
+                2.0,
+            )?,
             reorder_every: n.reorder_every.map_or(d.reorder_every, u64::from),
-            max_velocity_m_per_s: c.opt("numerics.max_velocity", &n.max_velocity, Dimension::Velocity, d.max_velocity_m_per_s, 1e-6, 1e5)?,
+            max_velocity_m_per_s: c.opt(
+                "numerics.max_velocity",
+                &n.max_velocity,
+                Dimension::Velocity,
+                d.max_velocity_m_per_s,
+                1e-6,
+                1e5,
+            )?,
         };
         let o = &raw.output;
-        let vtk_every_s = o.vtk_every.as_ref().map(|q| c.positive("output.vtk_every", q, Dimension::Time)).transpose()?;
-        let csv_every_s = o.csv_every.as_ref().map(|q| c.positive("output.csv_every", q, Dimension::Time)).transpose()?;
+        let vtk_every_s = o
+            .vtk_every
+            .as_ref()
+            .map(|q| c.positive("output.vtk_every", q, Dimension::Time))
+            .transpose()?;
+        let csv_every_s = o
+            .csv_every
+            .as_ref()
+            .map(|q| c.positive("output.csv_every", q, Dimension::Time))
+            .transpose()?;
 
         let mut materials = Vec::new();
-        for (name, m) in raw.materials.get_ref() {
+        for (name, m) in &raw.materials {
             let key = format!("materials.{name}");
             materials.push(MaterialSpec {
                 name: name.clone(),
-                density_kg_per_m3: c.positive(&format!("{key}.density"), &m.density, Dimension::Density)?,
+                density_kg_per_m3: c.positive(
+                    &format!("{key}.density"),
+                    &m.density,
+                    Dimension::Density,
+                )?,
                 viscosity_pa_s: match &m.viscosity {
                     Some(q) => c.positive(&format!("{key}.viscosity"), q, Dimension::Viscosity)?,
                     None => 0.0,
@@ -334,10 +544,21 @@ impl Case {
             return c.err("region", raw.regions.span(), "the case has no fluid region");
         }
         let density = |r: &Region| materials[r.material].density_kg_per_m3;
-        let fluid: Vec<f64> = regions.iter().filter(|r| r.kind == RegionKind::Fluid).map(density).collect();
-        let (lo, hi) = fluid.iter().fold((f64::MAX, 0.0f64), |(a, b), &d| (a.min(d), b.max(d)));
+        let fluid: Vec<f64> = regions
+            .iter()
+            .filter(|r| r.kind == RegionKind::Fluid)
+            .map(density)
+            .collect();
+        let (lo, hi) = fluid
+            .iter()
+            .fold((f64::MAX, 0.0f64), |(a, b), &d| (a.min(d), b.max(d)));
         if hi / lo > 20.0 {
-            return c.err("materials", raw.materials.span(), format!("fluid densities range from {lo} to {hi} kg/m³; a ratio above 20 is beyond this pressure solver"));
+            let span = raw
+                .materials
+                .values()
+                .next()
+                .map_or(0..0, |m| m.density.span());
+            return c.err("materials", span, format!("fluid densities range from {lo} to {hi} kg/m³; a ratio above 20 is beyond this pressure solver"));
         }
         Ok(Case {
             name: raw.name.unwrap_or_else(|| source_name.to_string()),
@@ -361,15 +582,32 @@ impl Case {
     }
 }
 
-fn read_region(c: &Checker, k: usize, r: &Spanned<RawRegion>, dim: usize, materials: &[MaterialSpec]) -> Result<Region, CaseError> {
+fn read_region(
+    c: &Checker,
+    k: usize,
+    r: &Spanned<RawRegion>,
+    dim: usize,
+    materials: &[MaterialSpec],
+) -> Result<Region, CaseError> {
     let key = |f: &str| format!("region[{k}].{f}");
     let span = r.span();
     let r = r.get_ref();
-    let material = match materials.iter().position(|m| &m.name == r.material.get_ref()) {
+    let material = match materials
+        .iter()
+        .position(|m| &m.name == r.material.get_ref())
+    {
         Some(m) => m,
         None => {
             let known: Vec<&str> = materials.iter().map(|m| m.name.as_str()).collect();
-            return c.err(&key("material"), r.material.span(), format!("unknown material \"{}\" (defined: {})", r.material.get_ref(), known.join(", ")));
+            return c.err(
+                &key("material"),
+                r.material.span(),
+                format!(
+                    "unknown material \"{}\" (defined: {})",
+                    r.material.get_ref(),
+                    known.join(", ")
+                ),
+            );
         }
     };
     let need_vec = |f: &str, v: &Option<Spanned<Vec<Quantity>>>| match v {
@@ -379,18 +617,32 @@ fn read_region(c: &Checker, k: usize, r: &Spanned<RawRegion>, dim: usize, materi
     let kind = match r.kind.get_ref().as_str() {
         "fluid" => RegionKind::Fluid,
         "wall" | "tank" => RegionKind::Wall,
-        other => return c.err(&key("kind"), r.kind.span(), format!("unknown kind \"{other}\" (use fluid, wall or tank)")),
+        other => {
+            return c.err(
+                &key("kind"),
+                r.kind.span(),
+                format!("unknown kind \"{other}\" (use fluid, wall or tank)"),
+            );
+        }
     };
     let boxed = || -> Result<(Vec<f64>, Vec<f64>), CaseError> {
         let (min, max) = (need_vec("min", &r.min)?, need_vec("max", &r.max)?);
         if let Some(a) = (0..dim).find(|&a| max[a] <= min[a]) {
-            return c.err(&key("max"), r.max.as_ref().map_or(span.clone(), |m| m.span()), format!("component {a} must exceed min"));
+            return c.err(
+                &key("max"),
+                r.max.as_ref().map_or(span.clone(), |m| m.span()),
+                format!("component {a} must exceed min"),
+            );
         }
         Ok((min, max))
     };
     let shape = if r.kind.get_ref() == "tank" {
         let (inner_min, inner_max) = boxed()?;
-        RegionShape::Tank { inner_min, inner_max, open_top: r.open_top.unwrap_or(true) }
+        RegionShape::Tank {
+            inner_min,
+            inner_max,
+            open_top: r.open_top.unwrap_or(true),
+        }
     } else {
         match r.shape.as_ref().map(|s| s.get_ref().as_str()) {
             Some("box") | None => {
@@ -400,26 +652,49 @@ fn read_region(c: &Checker, k: usize, r: &Spanned<RawRegion>, dim: usize, materi
             Some("cylinder") => {
                 let base = need_vec("base", &r.base)?;
                 let axis = match &r.axis {
-                    Some(a) if a.get_ref().len() == dim && a.get_ref().iter().any(|x| *x != 0.0) => {
+                    Some(a)
+                        if a.get_ref().len() == dim && a.get_ref().iter().any(|x| *x != 0.0) =>
+                    {
                         let n = a.get_ref().iter().map(|x| x * x).sum::<f64>().sqrt();
                         a.get_ref().iter().map(|x| x / n).collect()
                     }
-                    Some(a) => return c.err(&key("axis"), a.span(), format!("needs {dim} components, not all zero")),
-                    None => (0..dim).map(|a| if a == dim - 1 { 1.0 } else { 0.0 }).collect(),
+                    Some(a) => {
+                        return c.err(
+                            &key("axis"),
+                            a.span(),
+                            format!("needs {dim} components, not all zero"),
+                        );
+                    }
+                    None => (0..dim)
+                        .map(|a| if a == dim - 1 { 1.0 } else { 0.0 })
+                        .collect(),
                 };
                 let need = |f: &str, q: &Option<Q>| match q {
                     Some(q) => c.positive(&key(f), q, Dimension::Length),
                     None => c.err(&key(f), span.clone(), "is required for a cylinder"),
                 };
-                RegionShape::Cylinder { base, axis, radius_m: need("radius", &r.radius)?, height_m: need("height", &r.height)? }
+                RegionShape::Cylinder {
+                    base,
+                    axis,
+                    radius_m: need("radius", &r.radius)?,
+                    height_m: need("height", &r.height)?,
+                }
             }
             Some(other) => {
                 let s = r.shape.as_ref().map_or(span.clone(), |s| s.span());
-                return c.err(&key("shape"), s, format!("unknown shape \"{other}\" (use box or cylinder)"));
+                return c.err(
+                    &key("shape"),
+                    s,
+                    format!("unknown shape \"{other}\" (use box or cylinder)"),
+                );
             }
         }
     };
-    Ok(Region { kind, shape, material })
+    Ok(Region {
+        kind,
+        shape,
+        material,
+    })
 }
 
 #[cfg(test)]
@@ -453,7 +728,13 @@ max = ["250 mm", "0.5 m"]
         let c = Case::from_toml(GOOD, "good.toml").unwrap();
         assert_eq!(c.spacing_m, 0.01);
         assert_eq!(c.materials[0].viscosity_pa_s, 1e-3);
-        assert_eq!(c.regions[1].shape, RegionShape::Box { min: vec![0.0, 0.0], max: vec![0.25, 0.5] });
+        assert_eq!(
+            c.regions[1].shape,
+            RegionShape::Box {
+                min: vec![0.0, 0.0],
+                max: vec![0.25, 0.5]
+            }
+        );
         assert_eq!(c.gravity_m_per_s2, vec![0.0, -9.81]);
     }
 
@@ -466,9 +747,18 @@ max = ["250 mm", "0.5 m"]
         let e = error_of(&GOOD.replace("end_time = 0.1", "end_time = 0.1\nspeling = 3"));
         assert!(e.contains("speling"), "{e}");
         let e = error_of(&GOOD.replace("\"10 mm\"", "-0.01"));
-        assert!(e.contains("case.toml:3: `spacing`: must be positive"), "{e}");
-        let e = error_of(&GOOD.replace("material = \"water\"\nmin = [0, 0]\nmax = [\"250", "material = \"oil\"\nmin = [0, 0]\nmax = [\"250"));
-        assert!(e.contains("unknown material \"oil\"") && e.contains("region[1].material"), "{e}");
+        assert!(
+            e.contains("case.toml:3: `spacing`: must be positive"),
+            "{e}"
+        );
+        let e = error_of(&GOOD.replace(
+            "material = \"water\"\nmin = [0, 0]\nmax = [\"250",
+            "material = \"oil\"\nmin = [0, 0]\nmax = [\"250",
+        ));
+        assert!(
+            e.contains("unknown material \"oil\"") && e.contains("region[1].material"),
+            "{e}"
+        );
         let e = error_of(&GOOD.replace("\"10 mm\"", "\"10 MPa\""));
         assert!(e.contains("unknown unit \"MPa\""), "{e}");
         let e = error_of(&GOOD.replace("kind = \"fluid\"", "kind = \"wall\""));

@@ -4,9 +4,18 @@
 /// (name, TOML text) of every embedded case.
 pub const CASES: &[(&str, &str)] = &[
     ("dam-break", include_str!("../../../cases/dam-break.toml")),
-    ("dam-break-3d", include_str!("../../../cases/dam-break-3d.toml")),
-    ("hydrostatic", include_str!("../../../cases/hydrostatic.toml")),
-    ("hydrostatic-3d", include_str!("../../../cases/hydrostatic-3d.toml")),
+    (
+        "dam-break-3d",
+        include_str!("../../../cases/dam-break-3d.toml"),
+    ),
+    (
+        "hydrostatic",
+        include_str!("../../../cases/hydrostatic.toml"),
+    ),
+    (
+        "hydrostatic-3d",
+        include_str!("../../../cases/hydrostatic-3d.toml"),
+    ),
     ("poiseuille", include_str!("../../../cases/poiseuille.toml")),
 ];
 

@@ -32,7 +32,11 @@ fn available_memory_bytes() -> f64 {
         .and_then(|s| {
             s.lines()
                 .find(|l| l.starts_with("MemAvailable:"))
-                .and_then(|l| l.split_whitespace().nth(1).and_then(|k| k.parse::<f64>().ok()))
+                .and_then(|l| {
+                    l.split_whitespace()
+                        .nth(1)
+                        .and_then(|k| k.parse::<f64>().ok())
+                })
         })
         .map_or(8.0 * 1024f64.powi(3), |kib| kib * 1024.0)
 }
@@ -43,7 +47,11 @@ fn vect<const D: usize>(v: &[f64]) -> Vect<D> {
 
 /// Builds the engine simulation of a case (dimension `D` must match the case).
 pub fn build<const D: usize>(case: &Case) -> Result<Simulation<D>, RunError> {
-    assert_eq!(case.dimension, D, "build::<{D}> called for a {}D case", case.dimension);
+    assert_eq!(
+        case.dimension, D,
+        "build::<{D}> called for a {}D case",
+        case.dimension
+    );
     let n = &case.numerics;
     let mut domain = Domain::<D>::new(vect(&case.domain_min), vect(&case.domain_max));
     for a in 0..D {
@@ -55,15 +63,36 @@ pub fn build<const D: usize>(case: &Case) -> Result<Simulation<D>, RunError> {
         .iter()
         .map(|r| Region {
             shape: match &r.shape {
-                RegionShape::Box { min, max } => Shape::Box { min: vect(min), max: vect(max) },
-                RegionShape::Cylinder { base, axis, radius_m, height_m } => {
-                    Shape::Cylinder { base: vect(base), axis: vect(axis), radius: *radius_m, height: *height_m }
-                }
-                RegionShape::Tank { inner_min, inner_max, open_top } => {
-                    Shape::Tank { inner_min: vect(inner_min), inner_max: vect(inner_max), open_top: *open_top }
-                }
+                RegionShape::Box { min, max } => Shape::Box {
+                    min: vect(min),
+                    max: vect(max),
+                },
+                RegionShape::Cylinder {
+                    base,
+                    axis,
+                    radius_m,
+                    height_m,
+                } => Shape::Cylinder {
+                    base: vect(base),
+                    axis: vect(axis),
+                    radius: *radius_m,
+                    height: *height_m,
+                },
+                RegionShape::Tank {
+                    inner_min,
+                    inner_max,
+                    open_top,
+                } => Shape::Tank {
+                    inner_min: vect(inner_min),
+                    inner_max: vect(inner_max),
+                    open_top: *open_top,
+                },
             },
-            role: if r.kind == RegionKind::Fluid { Role::Fluid } else { Role::Wall },
+            role: if r.kind == RegionKind::Fluid {
+                Role::Fluid
+            } else {
+                Role::Wall
+            },
             material: r.material as u16,
         })
         .collect();
@@ -100,22 +129,37 @@ pub fn build<const D: usize>(case: &Case) -> Result<Simulation<D>, RunError> {
     config.pressure.solver.relative_tolerance = n.ppe_tolerance;
     config.pressure.solver.max_iterations = n.ppe_max_iterations;
     config.pressure.clamp_negative = n.clamp_negative_pressure;
-    config.collision = n.collision.then_some(Collision { distance_ratio: n.collision_distance, restitution: n.restitution });
+    config.collision = n.collision.then_some(Collision {
+        distance_ratio: n.collision_distance,
+        restitution: n.restitution,
+    });
     config.free_surface.number_density_ratio = n.surface_number_density_ratio;
     config.free_surface.neighbour_ratio = n.surface_neighbour_ratio;
     config.neighbour_skin_ratio = n.neighbour_skin;
     config.reorder_every = n.reorder_every;
     config.max_velocity_m_per_s = n.max_velocity_m_per_s;
-    let materials =
-        case.materials.iter().map(|m| Material::newtonian(&m.name, m.density_kg_per_m3, m.viscosity_pa_s)).collect();
+    let materials = case
+        .materials
+        .iter()
+        .map(|m| Material::newtonian(&m.name, m.density_kg_per_m3, m.viscosity_pa_s))
+        .collect();
     Ok(Simulation::new(config, particles, materials))
 }
 
 fn describe(s: &RegionShape) -> String {
     match s {
         RegionShape::Box { min, max } => format!("box {min:?}..{max:?}"),
-        RegionShape::Cylinder { base, radius_m, height_m, .. } => format!("cylinder at {base:?}, r {radius_m}, h {height_m}"),
-        RegionShape::Tank { inner_min, inner_max, .. } => format!("tank {inner_min:?}..{inner_max:?}"),
+        RegionShape::Cylinder {
+            base,
+            radius_m,
+            height_m,
+            ..
+        } => format!("cylinder at {base:?}, r {radius_m}, h {height_m}"),
+        RegionShape::Tank {
+            inner_min,
+            inner_max,
+            ..
+        } => format!("tank {inner_min:?}..{inner_max:?}"),
     }
 }
 
@@ -162,7 +206,11 @@ pub struct Summary {
 }
 
 /// Runs a case to its end time, writing every output into `opts.out_dir`.
-pub fn run(case: &Case, opts: &RunOptions, progress: &mut dyn FnMut(&Progress)) -> Result<Summary, RunError> {
+pub fn run(
+    case: &Case,
+    opts: &RunOptions,
+    progress: &mut dyn FnMut(&Progress),
+) -> Result<Summary, RunError> {
     match case.dimension {
         2 => run_dim::<2>(case, opts, progress),
         _ => run_dim::<3>(case, opts, progress),
@@ -176,19 +224,29 @@ struct Outputs {
 }
 
 fn io_err(path: &Path) -> impl Fn(std::io::Error) -> RunError + '_ {
-    move |e| RunError::Output { path: path.display().to_string(), reason: e.to_string() }
+    move |e| RunError::Output {
+        path: path.display().to_string(),
+        reason: e.to_string(),
+    }
 }
 
 impl Outputs {
     fn new(dir: &Path, csv: bool) -> Result<Self, RunError> {
-        for sub in [dir.to_path_buf(), dir.join("vtk")].iter().chain(csv.then(|| dir.join("frames")).iter()) {
+        for sub in [dir.to_path_buf(), dir.join("vtk")]
+            .iter()
+            .chain(csv.then(|| dir.join("frames")).iter())
+        {
             std::fs::create_dir_all(sub).map_err(io_err(sub))?;
         }
         if csv {
             let t = dir.join("frames/times.csv");
             std::fs::write(&t, "frame,time_s\n").map_err(io_err(&t))?;
         }
-        Ok(Self { dir: dir.to_path_buf(), vtk: Vec::new(), csv: 0 })
+        Ok(Self {
+            dir: dir.to_path_buf(),
+            vtk: Vec::new(),
+            csv: 0,
+        })
     }
 
     fn vtk<const D: usize>(&mut self, sim: &Simulation<D>) -> Result<(), RunError> {
@@ -207,25 +265,43 @@ impl Outputs {
         let times = self.dir.join("frames/times.csv");
         let line = format!("{},{}\n", self.csv, sim.time_s());
         use std::io::Write;
-        std::fs::OpenOptions::new().append(true).open(&times).and_then(|mut f| f.write_all(line.as_bytes())).map_err(io_err(&times))?;
+        std::fs::OpenOptions::new()
+            .append(true)
+            .open(&times)
+            .and_then(|mut f| f.write_all(line.as_bytes()))
+            .map_err(io_err(&times))?;
         self.csv += 1;
         Ok(())
     }
 }
 
 fn frame<const D: usize>(sim: &Simulation<D>) -> Frame<'_, D> {
-    Frame { particles: &sim.particles, materials: &sim.materials, extra: &[] }
+    Frame {
+        particles: &sim.particles,
+        materials: &sim.materials,
+        extra: &[],
+    }
 }
 
-fn run_dim<const D: usize>(case: &Case, opts: &RunOptions, progress: &mut dyn FnMut(&Progress)) -> Result<Summary, RunError> {
+fn run_dim<const D: usize>(
+    case: &Case,
+    opts: &RunOptions,
+    progress: &mut dyn FnMut(&Progress),
+) -> Result<Summary, RunError> {
     let mut sim = build::<D>(case)?;
     let csv_every = opts.csv_every_s.or(case.csv_every_s);
     let vtk_every = case.vtk_every_s.unwrap_or(case.end_time_s / 20.0);
     let mut out = Outputs::new(&opts.out_dir, csv_every.is_some())?;
     let p = &sim.particles;
-    let counts = (p.len(), p.count(Kind::Fluid), p.count(Kind::Wall), p.count(Kind::Dummy));
+    let counts = (
+        p.len(),
+        p.count(Kind::Fluid),
+        p.count(Kind::Wall),
+        p.count(Kind::Dummy),
+    );
     let (mut next_vtk, mut next_csv) = (0.0, 0.0);
-    let (mut cg_total, mut cg_max, mut res_max, mut unconverged, mut particle_steps) = (0u64, 0usize, 0.0f64, 0u64, 0f64);
+    let (mut cg_total, mut cg_max, mut res_max, mut unconverged, mut particle_steps) =
+        (0u64, 0usize, 0.0f64, 0u64, 0f64);
     let started = Instant::now();
     let eps = 1e-12 * case.end_time_s;
     let mut failure = None;
@@ -256,7 +332,12 @@ fn run_dim<const D: usize>(case: &Case, opts: &RunOptions, progress: &mut dyn Fn
                 cg_max = cg_max.max(r.pressure.iterations);
                 res_max = res_max.max(r.pressure.relative_residual);
                 unconverged += u64::from(!r.pressure.converged);
-                progress(&Progress { time_s: r.time_s, end_time_s: case.end_time_s, step: r.step, cg_iterations: r.pressure.iterations });
+                progress(&Progress {
+                    time_s: r.time_s,
+                    end_time_s: case.end_time_s,
+                    step: r.step,
+                    cg_iterations: r.pressure.iterations,
+                });
             }
             Err(e) => {
                 failure = Some(e.to_string());
@@ -271,7 +352,11 @@ fn run_dim<const D: usize>(case: &Case, opts: &RunOptions, progress: &mut dyn Fn
     let summary = Summary {
         case: case.name.clone(),
         dimension: D,
-        status: if failure.is_some() { "blew up".into() } else { "completed".into() },
+        status: if failure.is_some() {
+            "blew up".into()
+        } else {
+            "completed".into()
+        },
         error: failure.clone(),
         particles: counts.0,
         fluid_particles: counts.1,
@@ -281,8 +366,16 @@ fn run_dim<const D: usize>(case: &Case, opts: &RunOptions, progress: &mut dyn Fn
         steps,
         simulated_time_s: sim.time_s(),
         wall_time_s: wall,
-        particle_steps_per_s: if wall > 0.0 { particle_steps / wall } else { 0.0 },
-        mean_cg_iterations: if steps > 0 { cg_total as f64 / steps as f64 } else { 0.0 },
+        particle_steps_per_s: if wall > 0.0 {
+            particle_steps / wall
+        } else {
+            0.0
+        },
+        mean_cg_iterations: if steps > 0 {
+            cg_total as f64 / steps as f64
+        } else {
+            0.0
+        },
         max_cg_iterations: cg_max,
         max_cg_relative_residual: res_max,
         unconverged_solves: unconverged,
@@ -292,10 +385,16 @@ fn run_dim<const D: usize>(case: &Case, opts: &RunOptions, progress: &mut dyn Fn
         csv_frames: out.csv,
     };
     let path = opts.out_dir.join("summary.json");
-    let json = serde_json::to_string_pretty(&summary).map_err(|e| RunError::Output { path: path.display().to_string(), reason: e.to_string() })?;
+    let json = serde_json::to_string_pretty(&summary).map_err(|e| RunError::Output {
+        path: path.display().to_string(),
+        reason: e.to_string(),
+    })?;
     std::fs::write(&path, json + "\n").map_err(io_err(&path))?;
     match failure {
-        Some(message) => Err(RunError::BlewUp { message, out: opts.out_dir.display().to_string() }),
+        Some(message) => Err(RunError::BlewUp {
+            message,
+            out: opts.out_dir.display().to_string(),
+        }),
         None => Ok(summary),
     }
 }

@@ -12,7 +12,11 @@ pub struct Domain<const D: usize> {
 
 impl<const D: usize> Domain<D> {
     pub fn new(min: Vect<D>, max: Vect<D>) -> Self {
-        Self { min, max, periodic: [false; D] }
+        Self {
+            min,
+            max,
+            periodic: [false; D],
+        }
     }
 
     pub fn extent(&self) -> Vect<D> {

@@ -15,10 +15,19 @@ pub enum Shape<const D: usize> {
     /// Axis-aligned box.
     Box { min: Vect<D>, max: Vect<D> },
     /// Cylinder from `base` along the unit vector `axis` (in 2D, a rectangle of width 2r).
-    Cylinder { base: Vect<D>, axis: Vect<D>, radius: f64, height: f64 },
+    Cylinder {
+        base: Vect<D>,
+        axis: Vect<D>,
+        radius: f64,
+        height: f64,
+    },
     /// The walls of a tank whose inside is the box `inner_min..inner_max`, as thick as the
     /// kernel needs; `open_top` leaves the top face open up to the domain's top.
-    Tank { inner_min: Vect<D>, inner_max: Vect<D>, open_top: bool },
+    Tank {
+        inner_min: Vect<D>,
+        inner_max: Vect<D>,
+        open_top: bool,
+    },
 }
 
 impl<const D: usize> Shape<D> {
@@ -26,19 +35,36 @@ impl<const D: usize> Shape<D> {
     pub fn contains(&self, p: &Vect<D>, wall_thickness: f64) -> bool {
         match self {
             Shape::Box { min, max } => (0..D).all(|a| p[a] >= min[a] && p[a] <= max[a]),
-            Shape::Cylinder { base, axis, radius, height } => {
+            Shape::Cylinder {
+                base,
+                axis,
+                radius,
+                height,
+            } => {
                 let d = p - base;
                 let along = d.dot(axis);
                 along >= 0.0 && along <= *height && (d - axis * along).norm() <= *radius
             }
-            Shape::Tank { inner_min, inner_max, open_top } => {
+            Shape::Tank {
+                inner_min,
+                inner_max,
+                open_top,
+            } => {
                 let top = D - 1;
                 let inside_outer = (0..D).all(|a| {
-                    let hi = if a == top && *open_top { f64::INFINITY } else { inner_max[a] + wall_thickness };
+                    let hi = if a == top && *open_top {
+                        f64::INFINITY
+                    } else {
+                        inner_max[a] + wall_thickness
+                    };
                     p[a] >= inner_min[a] - wall_thickness && p[a] <= hi
                 });
                 let inside_inner = (0..D).all(|a| {
-                    let hi = if a == top && *open_top { f64::INFINITY } else { inner_max[a] };
+                    let hi = if a == top && *open_top {
+                        f64::INFINITY
+                    } else {
+                        inner_max[a]
+                    };
                     p[a] > inner_min[a] && p[a] < hi
                 });
                 inside_outer && !inside_inner
@@ -50,7 +76,12 @@ impl<const D: usize> Shape<D> {
     pub fn bounds(&self, wall_thickness: f64) -> (Vect<D>, Vect<D>) {
         match self {
             Shape::Box { min, max } => (*min, *max),
-            Shape::Cylinder { base, axis, radius, height } => {
+            Shape::Cylinder {
+                base,
+                axis,
+                radius,
+                height,
+            } => {
                 let top = base + axis * *height;
                 let mut lo = base.inf(&top);
                 let mut hi = base.sup(&top);
@@ -58,7 +89,11 @@ impl<const D: usize> Shape<D> {
                 hi.add_scalar_mut(*radius);
                 (lo, hi)
             }
-            Shape::Tank { inner_min, inner_max, open_top } => {
+            Shape::Tank {
+                inner_min,
+                inner_max,
+                open_top,
+            } => {
                 let mut lo = *inner_min;
                 let mut hi = *inner_max;
                 lo.add_scalar_mut(-wall_thickness);
@@ -74,10 +109,16 @@ impl<const D: usize> Shape<D> {
     /// Volume (area in 2D) of the region, tank walls included.
     pub fn volume(&self, wall_thickness: f64, domain: &Domain<D>) -> f64 {
         let (lo, hi) = self.bounds(wall_thickness);
-        let clipped: f64 = (0..D).map(|a| (hi[a].min(domain.max[a]) - lo[a].max(domain.min[a])).max(0.0)).product();
+        let clipped: f64 = (0..D)
+            .map(|a| (hi[a].min(domain.max[a]) - lo[a].max(domain.min[a])).max(0.0))
+            .product();
         match self {
             Shape::Cylinder { radius, height, .. } => {
-                if D == 2 { 2.0 * radius * height } else { std::f64::consts::PI * radius * radius * height }
+                if D == 2 {
+                    2.0 * radius * height
+                } else {
+                    std::f64::consts::PI * radius * radius * height
+                }
             }
             _ => clipped,
         }
@@ -143,12 +184,19 @@ pub fn fill<const D: usize>(
     for (w, region) in walls.iter().enumerate() {
         for_each_lattice_point(domain, spacing, &region.shape.bounds(thickness), |p| {
             // Count each point for the first wall region that holds it.
-            if !region.shape.contains(p, thickness) || walls[..w].iter().any(|r| r.shape.contains(p, thickness)) {
+            if !region.shape.contains(p, thickness)
+                || walls[..w].iter().any(|r| r.shape.contains(p, thickness))
+            {
                 return;
             }
-            let nearest_open = offsets.iter().find(|(off, _)| open(&(p + off * spacing))).map(|(_, d)| *d);
+            let nearest_open = offsets
+                .iter()
+                .find(|(off, _)| open(&(p + off * spacing)))
+                .map(|(_, d)| *d);
             match nearest_open {
-                Some(d) if d <= (D as f64).sqrt() + 1e-9 => particles.push(Kind::Wall, region.material, *p),
+                Some(d) if d <= (D as f64).sqrt() + 1e-9 => {
+                    particles.push(Kind::Wall, region.material, *p)
+                }
                 Some(_) => particles.push(Kind::Dummy, region.material, *p),
                 None => {}
             }
@@ -160,7 +208,9 @@ pub fn fill<const D: usize>(
         for_each_lattice_point(domain, spacing, &region.shape.bounds(thickness), |p| {
             if region.shape.contains(p, thickness)
                 && !solid(p)
-                && !fluids[f + 1..].iter().any(|r| r.shape.contains(p, thickness))
+                && !fluids[f + 1..]
+                    .iter()
+                    .any(|r| r.shape.contains(p, thickness))
             {
                 particles.push(Kind::Fluid, region.material, *p);
                 any_fluid = true;
@@ -174,9 +224,18 @@ pub fn fill<const D: usize>(
 }
 
 /// Rough particle count of the regions, for a memory check before filling.
-pub fn estimate_count<const D: usize>(domain: &Domain<D>, spacing: f64, re_max: f64, regions: &[Region<D>]) -> f64 {
+pub fn estimate_count<const D: usize>(
+    domain: &Domain<D>,
+    spacing: f64,
+    re_max: f64,
+    regions: &[Region<D>],
+) -> f64 {
     let thickness = wall_depth(re_max, spacing).ceil() * spacing;
-    regions.iter().map(|r| r.shape.volume(thickness, domain)).sum::<f64>() / spacing.powi(D as i32)
+    regions
+        .iter()
+        .map(|r| r.shape.volume(thickness, domain))
+        .sum::<f64>()
+        / spacing.powi(D as i32)
 }
 
 /// Integer lattice offsets within `radius` (in l0), nearest first, with their lengths.
@@ -242,8 +301,23 @@ mod tests {
         // The domain ends at the tank's outer faces, so only the inner faces are wetted.
         let domain = Domain::new(v(-0.1, -0.1), v(1.1, 0.8));
         let regions = vec![
-            Region { shape: Shape::Tank { inner_min: v(0.0, 0.0), inner_max: v(1.0, 0.6), open_top: true }, role: Role::Wall, material: 1 },
-            Region { shape: Shape::Box { min: v(0.0, 0.0), max: v(0.25, 0.5) }, role: Role::Fluid, material: 0 },
+            Region {
+                shape: Shape::Tank {
+                    inner_min: v(0.0, 0.0),
+                    inner_max: v(1.0, 0.6),
+                    open_top: true,
+                },
+                role: Role::Wall,
+                material: 1,
+            },
+            Region {
+                shape: Shape::Box {
+                    min: v(0.0, 0.0),
+                    max: v(0.25, 0.5),
+                },
+                role: Role::Fluid,
+                material: 0,
+            },
         ];
         let p = fill(&domain, l0, 3.1 * l0, &regions).unwrap();
         assert_eq!(p.count(Kind::Fluid), 10 * 20);
@@ -256,7 +330,17 @@ mod tests {
     #[test]
     fn region_outside_domain_is_an_error() {
         let domain = Domain::new(v(0.0, 0.0), v(1.0, 1.0));
-        let regions = vec![Region { shape: Shape::Box { min: v(0.5, 0.5), max: v(1.5, 0.9) }, role: Role::Fluid, material: 0 }];
-        assert_eq!(fill(&domain, 0.1, 0.21, &regions).unwrap_err(), GeometryError::OutsideDomain { index: 0 });
+        let regions = vec![Region {
+            shape: Shape::Box {
+                min: v(0.5, 0.5),
+                max: v(1.5, 0.9),
+            },
+            role: Role::Fluid,
+            material: 0,
+        }];
+        assert_eq!(
+            fill(&domain, 0.1, 0.21, &regions).unwrap_err(),
+            GeometryError::OutsideDomain { index: 0 }
+        );
     }
 }

@@ -7,7 +7,11 @@
 /// The MPS weight w(r) = re/r − 1 (zero at and beyond `re`, and for coincident particles).
 #[inline(always)]
 pub fn weight(r: f64, re: f64) -> f64 {
-    if r >= re || r <= 0.0 { 0.0 } else { re / r - 1.0 }
+    if r >= re || r <= 0.0 {
+        0.0
+    } else {
+        re / r - 1.0
+    }
 }
 
 /// Kernel radii and lattice constants for one particle spacing.
@@ -38,7 +42,16 @@ impl Kernel {
         let re_lap = re_lap_ratio * spacing_m;
         let (n0, _, neighbours0) = lattice_sums(dim, spacing_m, re_n);
         let (n0_lap, r2w, _) = lattice_sums(dim, spacing_m, re_lap);
-        Self { spacing_m, re_n, re_lap, n0, n0_lap, lambda: r2w / n0_lap, neighbours0, dim }
+        Self {
+            spacing_m,
+            re_n,
+            re_lap,
+            n0,
+            n0_lap,
+            lambda: r2w / n0_lap,
+            neighbours0,
+            dim,
+        }
     }
 
     /// The largest radius any operator uses.
@@ -103,7 +116,8 @@ mod tests {
         // 2D, re = 2.1 l0: 12 neighbours (4 at 1, 4 at √2, 4 at 2).
         let k = Kernel::new(2, 1.0, 2.1, 2.1);
         assert_eq!(k.neighbours0, 12);
-        let expected = 4.0 * (2.1 - 1.0) + 4.0 * (2.1 / 2f64.sqrt() - 1.0) + 4.0 * (2.1 / 2.0 - 1.0);
+        let expected =
+            4.0 * (2.1 - 1.0) + 4.0 * (2.1 / 2f64.sqrt() - 1.0) + 4.0 * (2.1 / 2.0 - 1.0);
         assert!((k.n0 - expected).abs() < 1e-12);
         // 3D, re = 2.1 l0: 6 + 12 + 8 + 6 lattice points within 2.1 (r = 1, √2, √3, 2).
         let k3 = Kernel::new(3, 1.0, 2.1, 2.1);

@@ -12,7 +12,11 @@ pub struct Material {
 
 impl Material {
     pub fn newtonian(name: &str, density_kg_per_m3: f64, viscosity_pa_s: f64) -> Self {
-        Self { name: name.to_string(), density_kg_per_m3, viscosity_pa_s }
+        Self {
+            name: name.to_string(),
+            density_kg_per_m3,
+            viscosity_pa_s,
+        }
     }
 
     /// Kinematic viscosity ν = η/ρ (m²/s).

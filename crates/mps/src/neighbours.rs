@@ -48,10 +48,18 @@ impl<const D: usize> CellGrid<D> {
             let extent = (domain.max[a] - domain.min[a]).max(radius);
             let n = ((extent / radius).floor() as usize).max(1);
             // Periodic axes need a whole number of cells so that wrapping covers the radius.
-            let size = if domain.periodic[a] { extent / n as f64 } else { radius };
+            let size = if domain.periodic[a] {
+                extent / n as f64
+            } else {
+                radius
+            };
             self.origin[a] = domain.min[a];
             self.cell_size[a] = size;
-            self.dims[a] = if domain.periodic[a] { n } else { (extent / size).ceil() as usize + 1 };
+            self.dims[a] = if domain.periodic[a] {
+                n
+            } else {
+                (extent / size).ceil() as usize + 1
+            };
             self.periodic[a] = domain.periodic[a];
         }
     }
@@ -78,7 +86,11 @@ impl<const D: usize> CellGrid<D> {
         let ncells: usize = self.dims.iter().product();
         let mut cell_of = std::mem::take(&mut self.cell_of);
         cell_of.clear();
-        cell_of.extend(positions.iter().map(|p| self.linear(&self.coords(p)) as u32));
+        cell_of.extend(
+            positions
+                .iter()
+                .map(|p| self.linear(&self.coords(p)) as u32),
+        );
         self.cell_of = cell_of;
         self.cell_start.clear();
         self.cell_start.resize(ncells + 1, 0);
@@ -122,7 +134,10 @@ impl<const D: usize> CellGrid<D> {
                 };
             }
             let cell = self.linear(&nc);
-            let (a, b) = (self.cell_start[cell] as usize, self.cell_start[cell + 1] as usize);
+            let (a, b) = (
+                self.cell_start[cell] as usize,
+                self.cell_start[cell + 1] as usize,
+            );
             for &j in &self.sorted[a..b] {
                 f(j);
             }
@@ -151,7 +166,11 @@ pub struct Neighbours<const D: usize> {
 impl<const D: usize> Neighbours<D> {
     /// A list for operators of radius at most `re_max`, with `skin` of slack (m).
     pub fn new(re_max: f64, skin: f64) -> Self {
-        Self { radius: re_max + skin, skin, ..Default::default() }
+        Self {
+            radius: re_max + skin,
+            skin,
+            ..Default::default()
+        }
     }
 
     /// Indices of the neighbours of `i` (all particles within the list radius at the last

@@ -43,9 +43,16 @@ pub fn gradient<const D: usize>(
     i: usize,
 ) -> Vect<D> {
     let mut g = Vect::<D>::zeros();
-    for_each_within(domain, neighbours, positions, i, kernel.re_n, |j, r, r2, w| {
-        g += r * ((field[j] - field[i]) / r2 * w);
-    });
+    for_each_within(
+        domain,
+        neighbours,
+        positions,
+        i,
+        kernel.re_n,
+        |j, r, r2, w| {
+            g += r * ((field[j] - field[i]) / r2 * w);
+        },
+    );
     g * kernel.gradient_coefficient()
 }
 
@@ -59,9 +66,16 @@ pub fn divergence<const D: usize>(
     i: usize,
 ) -> f64 {
     let mut d = 0.0;
-    for_each_within(domain, neighbours, positions, i, kernel.re_n, |j, r, r2, w| {
-        d += (field[j] - field[i]).dot(&r) / r2 * w;
-    });
+    for_each_within(
+        domain,
+        neighbours,
+        positions,
+        i,
+        kernel.re_n,
+        |j, r, r2, w| {
+            d += (field[j] - field[i]).dot(&r) / r2 * w;
+        },
+    );
     d * kernel.gradient_coefficient()
 }
 
@@ -75,8 +89,15 @@ pub fn laplacian<const D: usize>(
     i: usize,
 ) -> f64 {
     let mut l = 0.0;
-    for_each_within(domain, neighbours, positions, i, kernel.re_lap, |j, _, _, w| {
-        l += (field[j] - field[i]) * w;
-    });
+    for_each_within(
+        domain,
+        neighbours,
+        positions,
+        i,
+        kernel.re_lap,
+        |j, _, _, w| {
+            l += (field[j] - field[i]) * w;
+        },
+    );
     l * kernel.laplacian_coefficient()
 }

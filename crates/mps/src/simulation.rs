@@ -21,7 +21,13 @@ fn context<'a, const D: usize>(
     neighbours: &'a Neighbours<D>,
     dt: f64,
 ) -> Context<'a, D> {
-    Context { domain: &config.domain, kernel: &config.kernel, materials, neighbours, dt }
+    Context {
+        domain: &config.domain,
+        kernel: &config.kernel,
+        materials,
+        neighbours,
+        dt,
+    }
 }
 
 /// Numerical and physical settings of a run.
@@ -73,14 +79,34 @@ impl<const D: usize> Config<D> {
 /// Why a run stopped.
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
 pub enum StepError {
-    #[error("the run blew up at step {step} (t = {time_s:.6} s): particle {id} has a non-finite {what}")]
-    NonFinite { step: u64, time_s: f64, id: u32, what: &'static str },
+    #[error(
+        "the run blew up at step {step} (t = {time_s:.6} s): particle {id} has a non-finite {what}"
+    )]
+    NonFinite {
+        step: u64,
+        time_s: f64,
+        id: u32,
+        what: &'static str,
+    },
     #[error(
         "the run blew up at step {step} (t = {time_s:.6} s): particle {id} reached {speed_m_per_s:.3e} m/s, above the limit of {limit_m_per_s} m/s"
     )]
-    Runaway { step: u64, time_s: f64, id: u32, speed_m_per_s: f64, limit_m_per_s: f64 },
-    #[error("the run blew up at step {step} (t = {time_s:.6} s): the time step fell to {dt_s:.3e} s, below the minimum {min_s:.3e} s")]
-    TimeStepTooSmall { step: u64, time_s: f64, dt_s: f64, min_s: f64 },
+    Runaway {
+        step: u64,
+        time_s: f64,
+        id: u32,
+        speed_m_per_s: f64,
+        limit_m_per_s: f64,
+    },
+    #[error(
+        "the run blew up at step {step} (t = {time_s:.6} s): the time step fell to {dt_s:.3e} s, below the minimum {min_s:.3e} s"
+    )]
+    TimeStepTooSmall {
+        step: u64,
+        time_s: f64,
+        dt_s: f64,
+        min_s: f64,
+    },
     #[error("no fluid particle is left at step {step} (t = {time_s:.6} s)")]
     NoFluid { step: u64, time_s: f64 },
 }
@@ -117,7 +143,9 @@ impl<const D: usize> Simulation<D> {
     /// A simulation with the default explicit terms: gravity and explicit viscosity.
     pub fn new(config: Config<D>, particles: Particles<D>, materials: Vec<Material>) -> Self {
         let explicit: Vec<Box<dyn ExplicitTerm<D>>> = vec![
-            Box::new(Gravity { acceleration_m_per_s2: config.gravity_m_per_s2 }),
+            Box::new(Gravity {
+                acceleration_m_per_s2: config.gravity_m_per_s2,
+            }),
             Box::new(ExplicitViscosity),
         ];
         let skin = config.neighbour_skin_ratio * config.kernel.spacing_m;
@@ -183,7 +211,8 @@ impl<const D: usize> Simulation<D> {
 
     fn ensure_neighbours(&mut self) -> u32 {
         let p = &self.particles;
-        self.neighbours.ensure(&self.config.domain, &p.position, &p.kind) as u32
+        self.neighbours
+            .ensure(&self.config.domain, &p.position, &p.kind) as u32
     }
 
     /// Advances one step, of at most `max_dt_s` (to land on output times).
@@ -198,7 +227,7 @@ impl<const D: usize> Simulation<D> {
             });
         }
         let mut rebuilds = 0;
-        if self.config.reorder_every > 0 && self.steps % self.config.reorder_every == 0 {
+        if self.config.reorder_every > 0 && self.steps.is_multiple_of(self.config.reorder_every) {
             self.reorder_by_cell();
         }
         rebuilds += self.ensure_neighbours();
@@ -266,7 +295,10 @@ impl<const D: usize> Simulation<D> {
     fn remove_escaped(&mut self) -> usize {
         let domain = &self.config.domain;
         if domain.has_periodic_axis() {
-            self.particles.position.par_iter_mut().for_each(|x| domain.wrap(x));
+            self.particles
+                .position
+                .par_iter_mut()
+                .for_each(|x| domain.wrap(x));
         }
         let p = &self.particles;
         let keep: Vec<u32> = (0..p.len() as u32)
@@ -289,17 +321,30 @@ impl<const D: usize> Simulation<D> {
             .into_par_iter()
             .filter(|&i| p.kind[i] == Kind::Fluid)
             .map(|i| (p.velocity[i].norm(), i))
-            .reduce(|| (0.0, usize::MAX), |a, b| if b.0 > a.0 || b.0.is_nan() { b } else { a });
+            .reduce(
+                || (-1.0, usize::MAX),
+                |a, b| if b.0 > a.0 || b.0.is_nan() { b } else { a },
+            );
         if worst.1 == usize::MAX {
             return Err(StepError::NoFluid { step, time_s });
         }
         let id = p.id[worst.1];
         let bad = |v: &Vect<D>| !v.iter().all(|x| x.is_finite());
         if let Some(i) = (0..p.len()).find(|&i| bad(&p.position[i]) || bad(&p.velocity[i])) {
-            return Err(StepError::NonFinite { step, time_s, id: p.id[i], what: "position or velocity" });
+            return Err(StepError::NonFinite {
+                step,
+                time_s,
+                id: p.id[i],
+                what: "position or velocity",
+            });
         }
         if let Some(i) = (0..p.len()).find(|&i| !p.pressure[i].is_finite()) {
-            return Err(StepError::NonFinite { step, time_s, id: p.id[i], what: "pressure" });
+            return Err(StepError::NonFinite {
+                step,
+                time_s,
+                id: p.id[i],
+                what: "pressure",
+            });
         }
         if worst.0 > self.config.max_velocity_m_per_s {
             return Err(StepError::Runaway {

@@ -82,7 +82,9 @@ impl Csr {
         out.clear();
         out.extend((0..self.rows()).map(|i| {
             let (a, e) = (self.row_start[i] as usize, self.row_start[i + 1] as usize);
-            (a..e).find(|&k| self.col[k] as usize == i).map_or(0.0, |k| self.val[k])
+            (a..e)
+                .find(|&k| self.col[k] as usize == i)
+                .map_or(0.0, |k| self.val[k])
         }));
     }
 }
@@ -131,17 +133,30 @@ impl Pcg {
         let bnorm = dot(b, b).sqrt();
         if n == 0 || bnorm == 0.0 {
             x.iter_mut().for_each(|v| *v = 0.0);
-            return SolveStats { iterations: 0, relative_residual: 0.0, converged: true };
+            return SolveStats {
+                iterations: 0,
+                relative_residual: 0.0,
+                converged: true,
+            };
         }
         a.diagonal(&mut self.inv_diag);
-        self.inv_diag.iter_mut().for_each(|d| *d = if *d > 0.0 { 1.0 / *d } else { 1.0 });
+        self.inv_diag
+            .iter_mut()
+            .for_each(|d| *d = if *d > 0.0 { 1.0 / *d } else { 1.0 });
         for v in [&mut self.r, &mut self.z, &mut self.p, &mut self.q] {
             v.resize(n, 0.0);
         }
         a.mul(x, &mut self.q);
-        self.r.par_iter_mut().zip(b).zip(&self.q).for_each(|((r, b), q)| *r = b - q);
+        self.r
+            .par_iter_mut()
+            .zip(b)
+            .zip(&self.q)
+            .for_each(|((r, b), q)| *r = b - q);
         let precondition = |z: &mut [f64], r: &[f64], d: &[f64]| {
-            z.par_iter_mut().zip(r).zip(d).for_each(|((z, r), d)| *z = r * d);
+            z.par_iter_mut()
+                .zip(r)
+                .zip(d)
+                .for_each(|((z, r), d)| *z = r * d);
         };
         precondition(&mut self.z, &self.r, &self.inv_diag);
         self.p.copy_from_slice(&self.z);
@@ -155,17 +170,29 @@ impl Pcg {
                 break;
             }
             let alpha = rz / pq;
-            x.par_iter_mut().zip(&self.p).for_each(|(x, p)| *x += alpha * p);
-            self.r.par_iter_mut().zip(&self.q).for_each(|(r, q)| *r -= alpha * q);
+            x.par_iter_mut()
+                .zip(&self.p)
+                .for_each(|(x, p)| *x += alpha * p);
+            self.r
+                .par_iter_mut()
+                .zip(&self.q)
+                .for_each(|(r, q)| *r -= alpha * q);
             precondition(&mut self.z, &self.r, &self.inv_diag);
             let rz_new = dot(&self.r, &self.z);
             let beta = rz_new / rz;
             rz = rz_new;
-            self.p.par_iter_mut().zip(&self.z).for_each(|(p, z)| *p = z + beta * *p);
+            self.p
+                .par_iter_mut()
+                .zip(&self.z)
+                .for_each(|(p, z)| *p = z + beta * *p);
             rel = dot(&self.r, &self.r).sqrt() / bnorm;
             it += 1;
         }
-        SolveStats { iterations: it, relative_residual: rel, converged: rel <= s.relative_tolerance }
+        SolveStats {
+            iterations: it,
+            relative_residual: rel,
+            converged: rel <= s.relative_tolerance,
+        }
     }
 }
 
@@ -193,7 +220,10 @@ mod tests {
         assert_eq!(a.nnz(), 3 * n - 2);
         let b = vec![1.0; n];
         let mut x = vec![0.0; n];
-        let s = SolverSettings { relative_tolerance: 1e-10, max_iterations: 10 * n };
+        let s = SolverSettings {
+            relative_tolerance: 1e-10,
+            max_iterations: 10 * n,
+        };
         let stats = Pcg::default().solve(&a, &b, &mut x, s);
         assert!(stats.converged);
         // x_i = (i+1)(n-i)/2 for the discrete problem.
@@ -206,7 +236,10 @@ mod tests {
     #[test]
     fn dot_is_independent_of_thread_count() {
         let a: Vec<f64> = (0..100_000).map(|i| (i as f64).sin()).collect();
-        let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+        let one = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap();
         let serial = one.install(|| dot(&a, &a));
         assert_eq!(serial.to_bits(), dot(&a, &a).to_bits());
     }

@@ -12,14 +12,29 @@ fn check<const D: usize>(re_lap_ratio: f64) -> (f64, f64, f64) {
     let side = 0.2;
     let domain = Domain::<D>::new(Vect::<D>::zeros(), Vect::<D>::repeat(side));
     let kernel = Kernel::new(D, l0, 2.1, re_lap_ratio);
-    let region = Region { shape: Shape::Box { min: Vect::<D>::zeros(), max: Vect::<D>::repeat(side) }, role: Role::Fluid, material: 0 };
+    let region = Region {
+        shape: Shape::Box {
+            min: Vect::<D>::zeros(),
+            max: Vect::<D>::repeat(side),
+        },
+        role: Role::Fluid,
+        material: 0,
+    };
     let p = fill(&domain, l0, kernel.re_max(), &[region]).unwrap();
     assert!(p.kind.iter().all(|&k| k == Kind::Fluid));
     let mut nb = Neighbours::<D>::new(kernel.re_max(), 0.0);
     nb.ensure(&domain, &p.position, &p.kind);
     // φ = Σ_a (a+1) x_a²  → ∇²φ = 2 Σ (a+1);   ψ = Σ_a (a+2) x_a → ∇ψ = (a+2);  u = x → ∇·u = D.
-    let quad: Vec<f64> = p.position.iter().map(|x| (0..D).map(|a| (a as f64 + 1.0) * x[a] * x[a]).sum()).collect();
-    let lin: Vec<f64> = p.position.iter().map(|x| (0..D).map(|a| (a as f64 + 2.0) * x[a]).sum()).collect();
+    let quad: Vec<f64> = p
+        .position
+        .iter()
+        .map(|x| (0..D).map(|a| (a as f64 + 1.0) * x[a] * x[a]).sum())
+        .collect();
+    let lin: Vec<f64> = p
+        .position
+        .iter()
+        .map(|x| (0..D).map(|a| (a as f64 + 2.0) * x[a]).sum())
+        .collect();
     let exact_lap: f64 = (0..D).map(|a| 2.0 * (a as f64 + 1.0)).sum();
     let (mut e_lap, mut e_grad, mut e_div) = (0.0f64, 0.0f64, 0.0f64);
     let margin = kernel.re_max() + l0;
@@ -43,13 +58,23 @@ fn check<const D: usize>(re_lap_ratio: f64) -> (f64, f64, f64) {
 #[test]
 fn operators_are_exact_enough_in_2d() {
     let (lap, grad, div) = check::<2>(3.1);
-    println!("2D: Laplacian error {:.3}%, gradient {:.3}%, divergence {:.3}%", 100.0 * lap, 100.0 * grad, 100.0 * div);
+    println!(
+        "2D: Laplacian error {:.3}%, gradient {:.3}%, divergence {:.3}%",
+        100.0 * lap,
+        100.0 * grad,
+        100.0 * div
+    );
     assert!(lap < 0.03 && grad < 0.03 && div < 0.03);
 }
 
 #[test]
 fn operators_are_exact_enough_in_3d() {
     let (lap, grad, div) = check::<3>(3.1);
-    println!("3D: Laplacian error {:.3}%, gradient {:.3}%, divergence {:.3}%", 100.0 * lap, 100.0 * grad, 100.0 * div);
+    println!(
+        "3D: Laplacian error {:.3}%, gradient {:.3}%, divergence {:.3}%",
+        100.0 * lap,
+        100.0 * grad,
+        100.0 * div
+    );
     assert!(lap < 0.03 && grad < 0.03 && div < 0.03);
 }

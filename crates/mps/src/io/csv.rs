@@ -35,7 +35,16 @@ pub fn write<const D: usize>(path: &Path, frame: &Frame<D>) -> std::io::Result<(
         write!(
             w,
             "{},{},{},{},{},{},{},{},{},{}",
-            x[0], x[1], x[2], u[0], u[1], u[2], p.pressure[i], name, kind_name(p.kind[i]), p.id[i]
+            x[0],
+            x[1],
+            x[2],
+            u[0],
+            u[1],
+            u[2],
+            p.pressure[i],
+            name,
+            kind_name(p.kind[i]),
+            p.id[i]
         )?;
         for f in frame.extra {
             write!(w, ",{}", f.values[i])?;

@@ -41,15 +41,33 @@ impl Data {
 pub fn write<const D: usize>(path: &Path, frame: &Frame<D>) -> std::io::Result<()> {
     let p = frame.particles;
     let n = p.len();
-    let points = Data::F64(p.position.iter().flat_map(|x| to3(x)).collect(), 3);
+    let points = Data::F64(p.position.iter().flat_map(to3).collect(), 3);
     let mut point_data: Vec<(String, Data)> = vec![
-        ("velocity".into(), Data::F64(p.velocity.iter().flat_map(|u| to3(u)).collect(), 3)),
+        (
+            "velocity".into(),
+            Data::F64(p.velocity.iter().flat_map(to3).collect(), 3),
+        ),
         ("pressure".into(), Data::F64(p.pressure.clone(), 1)),
-        ("material".into(), Data::I32(p.material.iter().map(|&m| m as i32).collect())),
-        ("number_density".into(), Data::F64(p.number_density.clone(), 1)),
-        ("free_surface".into(), Data::U8(p.free_surface.iter().map(|&s| s as u8).collect())),
-        ("kind".into(), Data::U8(p.kind.iter().map(|&k| k as u8).collect())),
-        ("id".into(), Data::I64(p.id.iter().map(|&i| i as i64).collect())),
+        (
+            "material".into(),
+            Data::I32(p.material.iter().map(|&m| m as i32).collect()),
+        ),
+        (
+            "number_density".into(),
+            Data::F64(p.number_density.clone(), 1),
+        ),
+        (
+            "free_surface".into(),
+            Data::U8(p.free_surface.iter().map(|&s| s as u8).collect()),
+        ),
+        (
+            "kind".into(),
+            Data::U8(p.kind.iter().map(|&k| k as u8).collect()),
+        ),
+        (
+            "id".into(),
+            Data::I64(p.id.iter().map(|&i| i as i64).collect()),
+        ),
     ];
     for f in frame.extra {
         point_data.push((f.name.to_string(), Data::F64(f.values.to_vec(), 1)));
@@ -71,7 +89,9 @@ pub fn write<const D: usize>(path: &Path, frame: &Frame<D>) -> std::io::Result<(
     };
     let mut xml = String::new();
     xml.push_str("<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n<UnstructuredGrid>\n");
-    xml.push_str(&format!("<Piece NumberOfPoints=\"{n}\" NumberOfCells=\"{n}\">\n<PointData>\n"));
+    xml.push_str(&format!(
+        "<Piece NumberOfPoints=\"{n}\" NumberOfCells=\"{n}\">\n<PointData>\n"
+    ));
     for (name, d) in &point_data {
         xml.push_str(&header(name, d, &mut blobs));
         xml.push('\n');
@@ -98,10 +118,16 @@ pub fn write<const D: usize>(path: &Path, frame: &Frame<D>) -> std::io::Result<(
 pub fn write_pvd(path: &Path, frames: &[(f64, String)]) -> std::io::Result<()> {
     let mut w = BufWriter::new(std::fs::File::create(path)?);
     writeln!(w, "<?xml version=\"1.0\"?>")?;
-    writeln!(w, "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">")?;
+    writeln!(
+        w,
+        "<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">"
+    )?;
     writeln!(w, "<Collection>")?;
     for (t, file) in frames {
-        writeln!(w, "<DataSet timestep=\"{t}\" group=\"\" part=\"0\" file=\"{file}\"/>")?;
+        writeln!(
+            w,
+            "<DataSet timestep=\"{t}\" group=\"\" part=\"0\" file=\"{file}\"/>"
+        )?;
     }
     writeln!(w, "</Collection>\n</VTKFile>")?;
     w.flush()
@@ -123,7 +149,15 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("mps-vtu-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join("f.vtu");
-        write(&path, &Frame { particles: &p, materials: &mats, extra: &[] }).unwrap();
+        write(
+            &path,
+            &Frame {
+                particles: &p,
+                materials: &mats,
+                extra: &[],
+            },
+        )
+        .unwrap();
         let bytes = std::fs::read(&path).unwrap();
         let text = String::from_utf8_lossy(&bytes);
         assert!(text.contains("NumberOfPoints=\"2\""));

@@ -19,13 +19,21 @@ pub struct Collision {
 
 impl Default for Collision {
     fn default() -> Self {
-        Self { distance_ratio: 0.5, restitution: 0.2 }
+        Self {
+            distance_ratio: 0.5,
+            restitution: 0.2,
+        }
     }
 }
 
 impl Collision {
     /// Corrects velocities and positions of fluid particles; returns the number of collisions.
-    pub fn apply<const D: usize>(&self, ctx: &Context<D>, p: &mut Particles<D>, dv: &mut Vec<Vect<D>>) -> usize {
+    pub fn apply<const D: usize>(
+        &self,
+        ctx: &Context<D>,
+        p: &mut Particles<D>,
+        dv: &mut Vec<Vect<D>>,
+    ) -> usize {
         let d = self.distance_ratio * ctx.kernel.spacing_m;
         let d2 = d * d;
         let e = self.restitution;
@@ -66,12 +74,14 @@ impl Collision {
             })
             .sum();
         let dt = ctx.dt;
-        p.velocity.par_iter_mut().zip(p.position.par_iter_mut()).zip(dv.par_iter()).for_each(
-            |((u, x), dvi)| {
+        p.velocity
+            .par_iter_mut()
+            .zip(p.position.par_iter_mut())
+            .zip(dv.par_iter())
+            .for_each(|((u, x), dvi)| {
                 *u += dvi;
                 *x += dvi * dt;
-            },
-        );
+            });
         hits
     }
 }

@@ -7,8 +7,8 @@
 //! number density is close to n0.
 
 use super::Context;
-use crate::operators::for_each_within;
 use crate::neighbours::CHUNK;
+use crate::operators::for_each_within;
 use crate::particles::{Kind, Particles};
 use rayon::prelude::*;
 
@@ -22,7 +22,10 @@ pub struct FreeSurface {
 
 impl Default for FreeSurface {
     fn default() -> Self {
-        Self { number_density_ratio: 0.97, neighbour_ratio: 0.85 }
+        Self {
+            number_density_ratio: 0.97,
+            neighbour_ratio: 0.85,
+        }
     }
 }
 

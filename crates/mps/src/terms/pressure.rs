@@ -12,8 +12,8 @@
 //! ⟨∇p⟩_i = (D/n0) Σ_j (p_j − p̂_i) r_ij/|r_ij|² w_ij, with p̂_i the least pressure around i.
 
 use super::Context;
-use crate::operators::{divergence, for_each_within};
 use crate::neighbours::CHUNK;
+use crate::operators::{divergence, for_each_within};
 use crate::particles::{Kind, Particles};
 use crate::solve::{Csr, Pcg, SolveStats, SolverSettings};
 use crate::vector::Vect;
@@ -36,7 +36,10 @@ impl Default for PressureSettings {
         Self {
             source_blend: 0.01,
             compressibility_per_pa: 0.45e-9,
-            solver: SolverSettings { relative_tolerance: 1e-6, max_iterations: 2000 },
+            solver: SolverSettings {
+                relative_tolerance: 1e-6,
+                max_iterations: 2000,
+            },
             clamp_negative: true,
         }
     }
@@ -58,7 +61,10 @@ const NO_ROW: u32 = u32::MAX;
 
 impl PressureSolver {
     pub fn new(settings: PressureSettings) -> Self {
-        Self { settings, ..Default::default() }
+        Self {
+            settings,
+            ..Default::default()
+        }
     }
 
     /// Rows of the last solve.
@@ -73,16 +79,26 @@ impl PressureSolver {
         self.assemble(ctx, p);
         let s = self.settings;
         self.solution.clear();
-        self.solution.extend(self.unknowns.iter().map(|&i| p.pressure[i as usize].max(0.0)));
-        let stats = self.pcg.solve(&self.matrix, &self.rhs, &mut self.solution, s.solver);
+        self.solution.extend(
+            self.unknowns
+                .iter()
+                .map(|&i| p.pressure[i as usize].max(0.0)),
+        );
+        let stats = self
+            .pcg
+            .solve(&self.matrix, &self.rhs, &mut self.solution, s.solver);
         let (row_of, sol) = (&self.row_of, &self.solution);
-        p.pressure.par_iter_mut().enumerate().with_min_len(CHUNK).for_each(|(i, pi)| {
-            let r = row_of[i];
-            *pi = if r == NO_ROW { 0.0 } else { sol[r as usize] };
-            if s.clamp_negative && *pi < 0.0 {
-                *pi = 0.0;
-            }
-        });
+        p.pressure
+            .par_iter_mut()
+            .enumerate()
+            .with_min_len(CHUNK)
+            .for_each(|(i, pi)| {
+                let r = row_of[i];
+                *pi = if r == NO_ROW { 0.0 } else { sol[r as usize] };
+                if s.clamp_negative && *pi < 0.0 {
+                    *pi = 0.0;
+                }
+            });
         stats
     }
 
@@ -113,59 +129,93 @@ impl PressureSolver {
             let diag_at = cols.len();
             cols.push(row as u32);
             vals.push(0.0);
-            for_each_within(ctx.domain, ctx.neighbours, &p.position, i, re_lap, |j, _, _, w| {
-                if p.kind[j] != Kind::Dummy {
-                    let a = lap * w / ctx.interface_density(p, i, j);
-                    diag += a;
-                    if row_of[j] != NO_ROW {
-                        cols.push(row_of[j]);
-                        vals.push(-a);
+            for_each_within(
+                ctx.domain,
+                ctx.neighbours,
+                &p.position,
+                i,
+                re_lap,
+                |j, _, _, w| {
+                    if p.kind[j] != Kind::Dummy {
+                        let a = lap * w / ctx.interface_density(p, i, j);
+                        diag += a;
+                        if row_of[j] != NO_ROW {
+                            cols.push(row_of[j]);
+                            vals.push(-a);
+                        }
                     }
-                }
-            });
+                },
+            );
             vals[diag_at] = diag;
         });
         self.rhs.clear();
-        self.rhs.par_extend(unknowns.par_iter().with_min_len(CHUNK).map(|&i| {
-            let i = i as usize;
-            let div = divergence(ctx.domain, k, ctx.neighbours, &p.position, &p.velocity, i);
-            let compression = (p.number_density[i] - k.n0) / k.n0;
-            -(1.0 - gamma) / dt * div + gamma / (dt * dt) * compression
-        }));
+        self.rhs
+            .par_extend(unknowns.par_iter().with_min_len(CHUNK).map(|&i| {
+                let i = i as usize;
+                let div = divergence(ctx.domain, k, ctx.neighbours, &p.position, &p.velocity, i);
+                let compression = (p.number_density[i] - k.n0) / k.n0;
+                -(1.0 - gamma) / dt * div + gamma / (dt * dt) * compression
+            }));
     }
 
     /// Corrects fluid velocities and positions with the minimum-pressure gradient:
     /// u += −Δt ∇p/ρ, x += −Δt² ∇p/ρ.
-    pub fn correct<const D: usize>(&self, ctx: &Context<D>, p: &mut Particles<D>, acc: &mut Vec<Vect<D>>) {
+    pub fn correct<const D: usize>(
+        &self,
+        ctx: &Context<D>,
+        p: &mut Particles<D>,
+        acc: &mut Vec<Vect<D>>,
+    ) {
         let re = ctx.kernel.re_n;
         let coef = ctx.kernel.gradient_coefficient();
         acc.clear();
         acc.resize(p.len(), Vect::<D>::zeros());
         let pp = &*p;
-        acc.par_iter_mut().enumerate().with_min_len(CHUNK).for_each(|(i, a)| {
-            if pp.kind[i] != Kind::Fluid {
-                return;
-            }
-            let mut pmin = pp.pressure[i];
-            for_each_within(ctx.domain, ctx.neighbours, &pp.position, i, re, |j, _, _, _| {
-                if pp.kind[j] != Kind::Dummy {
-                    pmin = pmin.min(pp.pressure[j]);
+        acc.par_iter_mut()
+            .enumerate()
+            .with_min_len(CHUNK)
+            .for_each(|(i, a)| {
+                if pp.kind[i] != Kind::Fluid {
+                    return;
                 }
+                let mut pmin = pp.pressure[i];
+                for_each_within(
+                    ctx.domain,
+                    ctx.neighbours,
+                    &pp.position,
+                    i,
+                    re,
+                    |j, _, _, _| {
+                        if pp.kind[j] != Kind::Dummy {
+                            pmin = pmin.min(pp.pressure[j]);
+                        }
+                    },
+                );
+                let mut g = Vect::<D>::zeros();
+                for_each_within(
+                    ctx.domain,
+                    ctx.neighbours,
+                    &pp.position,
+                    i,
+                    re,
+                    |j, r, r2, w| {
+                        if pp.kind[j] != Kind::Dummy {
+                            g += r
+                                * ((pp.pressure[j] - pmin) / r2 * w
+                                    / ctx.interface_density(pp, i, j));
+                        }
+                    },
+                );
+                *a = -g * coef;
             });
-            let mut g = Vect::<D>::zeros();
-            for_each_within(ctx.domain, ctx.neighbours, &pp.position, i, re, |j, r, r2, w| {
-                if pp.kind[j] != Kind::Dummy {
-                    g += r * ((pp.pressure[j] - pmin) / r2 * w / ctx.interface_density(pp, i, j));
-                }
-            });
-            *a = -g * coef;
-        });
         let dt = ctx.dt;
-        p.velocity.par_iter_mut().zip(p.position.par_iter_mut()).zip(acc.par_iter()).for_each(
-            |((u, x), a)| {
+        p.velocity
+            .par_iter_mut()
+            .zip(p.position.par_iter_mut())
+            .zip(acc.par_iter())
+            .for_each(|((u, x), a)| {
                 *u += a * dt;
                 *x += a * (dt * dt);
-            },
-        );
+            });
     }
 }

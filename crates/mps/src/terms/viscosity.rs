@@ -4,8 +4,8 @@
 //! act as no-slip boundaries moving with their own velocity).
 
 use super::{Context, ExplicitTerm};
-use crate::operators::for_each_within;
 use crate::neighbours::CHUNK;
+use crate::operators::for_each_within;
 use crate::particles::{Kind, Particles};
 use crate::vector::Vect;
 use rayon::prelude::*;
@@ -24,19 +24,33 @@ impl<const D: usize> ExplicitTerm<D> for ExplicitViscosity {
         let re = ctx.kernel.re_lap;
         let coef = ctx.kernel.laplacian_coefficient();
         let eta = |k: usize| ctx.materials[p.material[k] as usize].viscosity_pa_s;
-        acc.par_iter_mut().enumerate().with_min_len(CHUNK).for_each(|(i, a)| {
-            if p.kind[i] != Kind::Fluid {
-                return;
-            }
-            let (ui, ei) = (&p.velocity[i], eta(i));
-            let mut sum = Vect::<D>::zeros();
-            for_each_within(ctx.domain, ctx.neighbours, &p.position, i, re, |j, _, _, w| {
-                let ej = if p.kind[j] == Kind::Fluid { eta(j) } else { ei };
-                let e = if ei + ej > 0.0 { 2.0 * ei * ej / (ei + ej) } else { 0.0 };
-                sum += (p.velocity[j] - ui) * (e * w);
+        acc.par_iter_mut()
+            .enumerate()
+            .with_min_len(CHUNK)
+            .for_each(|(i, a)| {
+                if p.kind[i] != Kind::Fluid {
+                    return;
+                }
+                let (ui, ei) = (&p.velocity[i], eta(i));
+                let mut sum = Vect::<D>::zeros();
+                for_each_within(
+                    ctx.domain,
+                    ctx.neighbours,
+                    &p.position,
+                    i,
+                    re,
+                    |j, _, _, w| {
+                        let ej = if p.kind[j] == Kind::Fluid { eta(j) } else { ei };
+                        let e = if ei + ej > 0.0 {
+                            2.0 * ei * ej / (ei + ej)
+                        } else {
+                            0.0
+                        };
+                        sum += (p.velocity[j] - ui) * (e * w);
+                    },
+                );
+                *a += sum * (coef / ctx.density(p, i));
             });
-            *a += sum * (coef / ctx.density(p, i));
-        });
     }
 
     fn max_time_step(&self, ctx: &Context<D>, _p: &Particles<D>) -> Option<f64> {

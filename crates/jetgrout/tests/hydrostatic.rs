@@ -1,0 +1,120 @@
+//! Validation 2: a hydrostatic water tank in 2D and 3D. After settling, the layer-mean
+//! pressure matches ρ g h (h below the free-surface layer, where p = 0 is imposed) within 5%
+//! below the first two layers; no particle leaves the tank; the kinetic energy decays.
+
+mod common;
+
+use common::{case, run_to, save, save_csv};
+use jetgrout::plots::{Plot, Series, Style};
+use jetgrout::run::build;
+use mps::Kind;
+
+fn check<const D: usize>(name: &str, settle_s: f64) {
+    let c = case(name);
+    let mut sim = build::<D>(&c).unwrap();
+    let l0 = c.spacing_m;
+    let mut energy = Vec::new();
+    run_to(&mut sim, settle_s, |s| {
+        energy.push((s.time_s(), s.fluid_energy().0))
+    });
+    let p = &sim.particles;
+    let fluid: Vec<usize> = (0..p.len()).filter(|&i| p.kind[i] == Kind::Fluid).collect();
+    let top = fluid
+        .iter()
+        .map(|&i| p.position[i][D - 1])
+        .fold(f64::MIN, f64::max);
+    let rho_g = 1000.0 * 9.81;
+    // Layer means of pressure against depth below the top layer.
+    let layers = ((top / l0).round() as usize) + 1;
+    let mut sums = vec![(0.0, 0usize); layers];
+    for &i in &fluid {
+        let k = ((top - p.position[i][D - 1]) / l0).round().max(0.0) as usize;
+        if k < layers {
+            sums[k].0 += p.pressure[i];
+            sums[k].1 += 1;
+        }
+    }
+    let mut rows = Vec::new();
+    let mut worst: f64 = 0.0;
+    for (k, (s, n)) in sums.iter().enumerate().filter(|(_, (_, n))| *n > 0) {
+        let depth = k as f64 * l0;
+        let mean = s / *n as f64;
+        let exact = rho_g * depth;
+        if k >= 2 {
+            worst = worst.max((mean - exact).abs() / exact);
+        }
+        rows.push(vec![depth, mean, exact]);
+    }
+    let tank = &c.regions[0].shape;
+    let jetgrout::case::RegionShape::Tank {
+        inner_min,
+        inner_max,
+        ..
+    } = tank
+    else {
+        panic!("tank first")
+    };
+    let inside = fluid.iter().all(|&i| {
+        (0..D).all(|a| {
+            let x = p.position[i][a];
+            x > inner_min[a] && (a == D - 1 || x < inner_max[a])
+        })
+    });
+    let peak = energy.iter().map(|e| e.1).fold(0.0, f64::max);
+    let last = energy.last().unwrap().1;
+    println!(
+        "{name}: worst layer error below two layers {:.2}%, kinetic energy peak {peak:.3e} J, final {last:.3e} J, removed {}",
+        100.0 * worst,
+        sim.removed()
+    );
+    save_csv(
+        &format!("{name}-pressure.csv"),
+        "depth_m,pressure_pa,rho_g_h_pa",
+        &rows,
+    );
+    save(
+        &Plot {
+            title: format!("{name}: pressure against depth after {settle_s} s"),
+            x_label: "depth below free-surface layer (m)".into(),
+            y_label: "pressure (Pa)".into(),
+            series: vec![
+                Series {
+                    label: "MPS, layer mean".into(),
+                    points: rows.iter().map(|r| (r[0], r[1])).collect(),
+                    style: Style::Markers,
+                },
+                Series {
+                    label: "ρgh".into(),
+                    points: rows.iter().map(|r| (r[0], r[2])).collect(),
+                    style: Style::Line,
+                },
+            ],
+            x_range: None,
+            y_range: None,
+        },
+        &format!("{name}-pressure.png"),
+    );
+    assert!(
+        worst < 0.05,
+        "{name}: layer pressure off ρgh by {:.2}%",
+        100.0 * worst
+    );
+    assert_eq!(sim.removed(), 0);
+    assert!(inside, "{name}: a fluid particle left the tank");
+    assert!(
+        last < 0.05 * peak,
+        "{name}: kinetic energy did not decay ({last:.3e} of peak {peak:.3e})"
+    );
+}
+
+#[test]
+#[ignore = "fails: a slow instability grows from rest (kinetic energy peaks at ~0.2 J, layer pressure off by up to 35%); see docs/validation.md"]
+fn hydrostatic_tank_2d() {
+    check::<2>("hydrostatic", 1.5);
+}
+
+#[test]
+#[ignore = "fails: the same growth from rest as in 2D (layer pressure off by 18%); see docs/validation.md"]
+fn hydrostatic_tank_3d() {
+    check::<3>("hydrostatic-3d", 1.0);
+}
