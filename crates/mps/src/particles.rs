@@ -49,6 +49,20 @@ impl<const D: usize> Particles<D> {
         self.free_surface.push(false);
     }
 
+    /// Applies velocity changes `dv` and moves each particle by `dv · dt` (the position
+    /// update of a velocity correction within a step).
+    pub fn kick(&mut self, dv: &[Vect<D>], dt: f64) {
+        use rayon::prelude::*;
+        self.velocity
+            .par_iter_mut()
+            .zip(self.position.par_iter_mut())
+            .zip(dv.par_iter())
+            .for_each(|((u, x), d)| {
+                *u += d;
+                *x += d * dt;
+            });
+    }
+
     pub fn count(&self, kind: Kind) -> usize {
         self.kind.iter().filter(|&&k| k == kind).count()
     }

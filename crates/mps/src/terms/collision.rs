@@ -73,15 +73,7 @@ impl Collision {
                 hits
             })
             .sum();
-        let dt = ctx.dt;
-        p.velocity
-            .par_iter_mut()
-            .zip(p.position.par_iter_mut())
-            .zip(dv.par_iter())
-            .for_each(|((u, x), dvi)| {
-                *u += dvi;
-                *x += dvi * dt;
-            });
+        p.kick(dv, ctx.dt);
         hits
     }
 }

@@ -159,19 +159,19 @@ impl PressureSolver {
     }
 
     /// Corrects fluid velocities and positions with the minimum-pressure gradient:
-    /// u += −Δt ∇p/ρ, x += −Δt² ∇p/ρ.
+    /// u += −Δt ∇p/ρ, x += −Δt² ∇p/ρ (`dv` is a work buffer).
     pub fn correct<const D: usize>(
         &self,
         ctx: &Context<D>,
         p: &mut Particles<D>,
-        acc: &mut Vec<Vect<D>>,
+        dv: &mut Vec<Vect<D>>,
     ) {
         let re = ctx.kernel.re_n;
         let coef = ctx.kernel.gradient_coefficient();
-        acc.clear();
-        acc.resize(p.len(), Vect::<D>::zeros());
+        dv.clear();
+        dv.resize(p.len(), Vect::<D>::zeros());
         let pp = &*p;
-        acc.par_iter_mut()
+        dv.par_iter_mut()
             .enumerate()
             .with_min_len(CHUNK)
             .for_each(|(i, a)| {
@@ -206,16 +206,8 @@ impl PressureSolver {
                         }
                     },
                 );
-                *a = -g * coef;
+                *a = -g * (coef * ctx.dt);
             });
-        let dt = ctx.dt;
-        p.velocity
-            .par_iter_mut()
-            .zip(p.position.par_iter_mut())
-            .zip(acc.par_iter())
-            .for_each(|((u, x), a)| {
-                *u += a * dt;
-                *x += a * (dt * dt);
-            });
+        p.kick(dv, ctx.dt);
     }
 }
