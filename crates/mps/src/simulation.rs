@@ -330,20 +330,19 @@ impl<const D: usize> Simulation<D> {
         }
         let id = p.id[worst.1];
         let bad = |v: &Vect<D>| !v.iter().all(|x| x.is_finite());
-        if let Some(i) = (0..p.len()).find(|&i| bad(&p.position[i]) || bad(&p.velocity[i])) {
+        let broken =
+            |i: usize| bad(&p.position[i]) || bad(&p.velocity[i]) || !p.pressure[i].is_finite();
+        if let Some(i) = (0..p.len()).into_par_iter().find_first(|&i| broken(i)) {
+            let what = if p.pressure[i].is_finite() {
+                "position or velocity"
+            } else {
+                "pressure"
+            };
             return Err(StepError::NonFinite {
                 step,
                 time_s,
                 id: p.id[i],
-                what: "position or velocity",
-            });
-        }
-        if let Some(i) = (0..p.len()).find(|&i| !p.pressure[i].is_finite()) {
-            return Err(StepError::NonFinite {
-                step,
-                time_s,
-                id: p.id[i],
-                what: "pressure",
+                what,
             });
         }
         if worst.0 > self.config.max_velocity_m_per_s {
