@@ -84,7 +84,7 @@ fn distance(h: &[(f64, f64)], reference: &[(f64, f64)]) -> f64 {
 }
 
 #[test]
-#[ignore = "fails: the front leads Martin & Moyce by up to 20% (10 mm spacing); see docs/validation.md"]
+#[ignore = "fails: the front leads Martin & Moyce by up to 19.3% (10 mm spacing); see docs/validation.md"]
 fn dam_break_2d_front_follows_martin_and_moyce() {
     let fine = history(0.01);
     let coarse = history(0.025);
@@ -185,7 +185,15 @@ fn dam_break_3d_is_stable() {
         &energy,
     );
     assert_eq!(sim.removed(), 0);
-    assert!(inside, "a fluid particle crossed a wall");
+    let outside: Vec<String> = (0..p.len())
+        .filter(|&i| p.kind[i] == Kind::Fluid)
+        .filter(|&i| {
+            let x = p.position[i];
+            !((0..3).all(|a| x[a] > 0.0) && x[0] < 1.0 && x[1] < 0.25)
+        })
+        .map(|i| format!("{:?}", p.position[i].as_slice()))
+        .collect();
+    assert!(inside, "fluid particles crossed a wall: {outside:?}");
     assert!(
         worst_gain < 0.01,
         "energy grew by {:.2}%",

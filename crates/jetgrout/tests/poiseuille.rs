@@ -9,7 +9,6 @@ use jetgrout::run::build;
 use mps::Kind;
 
 #[test]
-#[ignore = "fails: the profile is a parabola of a channel 0.68 l0 wider on each side (zero-velocity walls slip in the MPS Laplacian); see docs/validation.md"]
 fn poiseuille_profile_matches_parabola() {
     let c = case("poiseuille");
     let mut sim = build::<2>(&c).unwrap();

@@ -193,11 +193,14 @@ pub fn fill<const D: usize>(
                 .iter()
                 .find(|(off, _)| open(&(p + off * spacing)))
                 .map(|(_, d)| *d);
+            // The wall surface lies midway between the last open and the first solid point.
             match nearest_open {
                 Some(d) if d <= (D as f64).sqrt() + 1e-9 => {
-                    particles.push(Kind::Wall, region.material, *p)
+                    particles.push_wall(Kind::Wall, region.material, *p, (d - 0.5) * spacing)
                 }
-                Some(_) => particles.push(Kind::Dummy, region.material, *p),
+                Some(d) => {
+                    particles.push_wall(Kind::Dummy, region.material, *p, (d - 0.5) * spacing)
+                }
                 None => {}
             }
         });

@@ -26,6 +26,9 @@ pub struct Particles<const D: usize> {
     pub pressure: Vec<f64>,
     pub number_density: Vec<f64>,
     pub free_surface: Vec<bool>,
+    /// Distance from a wall or dummy particle to the wall surface (m), zero for fluid: used to
+    /// extrapolate the fluid velocity into walls (Morris et al. 1997).
+    pub wall_distance_m: Vec<f64>,
 }
 
 impl<const D: usize> Particles<D> {
@@ -47,6 +50,19 @@ impl<const D: usize> Particles<D> {
         self.pressure.push(0.0);
         self.number_density.push(0.0);
         self.free_surface.push(false);
+        self.wall_distance_m.push(0.0);
+    }
+
+    /// Appends a wall or dummy particle `wall_distance_m` behind the wall surface.
+    pub fn push_wall(
+        &mut self,
+        kind: Kind,
+        material: u16,
+        position: Vect<D>,
+        wall_distance_m: f64,
+    ) {
+        self.push(kind, material, position);
+        *self.wall_distance_m.last_mut().expect("just pushed") = wall_distance_m;
     }
 
     /// Applies velocity changes `dv` and moves each particle by `dv · dt` (the position
@@ -82,6 +98,7 @@ impl<const D: usize> Particles<D> {
         apply(&mut self.pressure, order);
         apply(&mut self.number_density, order);
         apply(&mut self.free_surface, order);
+        apply(&mut self.wall_distance_m, order);
     }
 }
 

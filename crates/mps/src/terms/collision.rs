@@ -2,6 +2,13 @@
 //! particles closer than `distance_ratio · l0` that still approach exchange momentum along
 //! their line of centres with restitution `e`; walls have infinite mass. Each particle
 //! gathers its own change from the old velocities, so the pass is parallel and deterministic.
+//!
+//! Pair collisions alone do not close a wall: in 3D a fluid particle fits through the middle
+//! of four wall particles, l0/√2 from each, farther than the collision distance. A wall guard
+//! therefore also keeps every fluid particle at least half the collision distance in front of
+//! the wall surface, which it finds from the wall particles' stored depth behind it
+//! (distance d_i = min_j (|r_ij| − d_j), normal along r_ij of that j): a particle closer than
+//! that is put back on it and loses its approaching normal velocity, with restitution `e`.
 
 use super::Context;
 use crate::neighbours::CHUNK;
@@ -74,6 +81,51 @@ impl Collision {
             })
             .sum();
         p.kick(dv, ctx.dt);
-        hits
+        hits + self.guard_walls(ctx, p)
+    }
+
+    /// The wall guard; returns the number of particles it moved.
+    fn guard_walls<const D: usize>(&self, ctx: &Context<D>, p: &mut Particles<D>) -> usize {
+        let min_distance = 0.5 * self.distance_ratio * ctx.kernel.spacing_m;
+        let e = self.restitution;
+        let pp = &*p;
+        let fixes: Vec<(usize, Vect<D>, Vect<D>)> = (0..pp.len())
+            .into_par_iter()
+            .with_min_len(CHUNK)
+            .filter_map(|i| {
+                if pp.kind[i] != Kind::Fluid {
+                    return None;
+                }
+                let mut best: Option<(f64, Vect<D>)> = None;
+                for &j in ctx.neighbours.of(i) {
+                    let j = j as usize;
+                    if pp.kind[j] == Kind::Fluid {
+                        continue;
+                    }
+                    let r = ctx.domain.delta(&pp.position[j], &pp.position[i]);
+                    let len = r.norm();
+                    let d = len - pp.wall_distance_m[j];
+                    if len > 0.0 && best.is_none_or(|(b, _)| d < b) {
+                        best = Some((d, r / len));
+                    }
+                }
+                let (d, n) = best?;
+                if d >= min_distance {
+                    return None;
+                }
+                let approach = pp.velocity[i].dot(&n);
+                let dv = if approach < 0.0 {
+                    -n * ((1.0 + e) * approach)
+                } else {
+                    Vect::<D>::zeros()
+                };
+                Some((i, n * (min_distance - d), dv))
+            })
+            .collect();
+        for (i, dx, dv) in &fixes {
+            p.position[*i] += dx;
+            p.velocity[*i] += dv;
+        }
+        fixes.len()
     }
 }
