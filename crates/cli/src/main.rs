@@ -7,7 +7,9 @@ use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use jetgrout::case::Case;
 use jetgrout::cases;
+use jetgrout::guideline::{self, SoilParameters};
 use jetgrout::run::{Progress, RunOptions, Summary, run};
+use jetgrout::units::{self, Dimension};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -53,6 +55,21 @@ enum Command {
         name: String,
         #[command(flatten)]
         args: RunArgs,
+    },
+    /// Soil bi-viscosity parameters from the unconfined compressive strength (the guideline).
+    Params {
+        /// Unconfined compressive strength qu, e.g. "60kPa" (a plain number is in Pa).
+        #[arg(long)]
+        qu: String,
+        /// Yield parameter Cy.
+        #[arg(long, default_value_t = guideline::YIELD_PARAMETER)]
+        yield_parameter: f64,
+        /// Critical shear rate γ̇c, e.g. "3.54e-4" (1/s) or "0.02124 1/min".
+        #[arg(long)]
+        critical_shear_rate: Option<String>,
+        /// One JSON object on stdout instead of a table.
+        #[arg(long)]
+        json: bool,
     },
     /// Measure particle-steps per second and PPE iterations on the dam-break cases.
     Bench {
@@ -129,7 +146,64 @@ fn execute(command: Command) -> Result<(), String> {
             Ok(())
         }
         Command::Bench { quick } => bench::run(quick),
+        Command::Params {
+            qu,
+            yield_parameter,
+            critical_shear_rate,
+            json,
+        } => params(&qu, yield_parameter, critical_shear_rate.as_deref(), json),
     }
+}
+
+/// A quantity given on the command line: a number in SI or a string with a unit.
+fn quantity(flag: &str, text: &str, dim: Dimension) -> Result<f64, String> {
+    let value = match text.trim().parse::<f64>() {
+        Ok(v) => v,
+        Err(_) => units::parse(text, dim).map_err(|e| format!("--{flag}: {e}"))?,
+    };
+    Ok(value)
+}
+
+fn params(qu: &str, yield_parameter: f64, rate: Option<&str>, json: bool) -> Result<(), String> {
+    let qu_pa = quantity("qu", qu, Dimension::Pressure)?;
+    let rate = match rate {
+        Some(r) => quantity("critical-shear-rate", r, Dimension::Rate)?,
+        None => guideline::CRITICAL_SHEAR_RATE_PER_S,
+    };
+    let s = SoilParameters::from_qu(qu_pa, yield_parameter, rate).map_err(|e| e.to_string())?;
+    if json {
+        println!("{}", serde_json::to_string(&s).map_err(|e| e.to_string())?);
+    } else {
+        println!(
+            "unconfined compressive strength qu  {:>12.1} kPa",
+            qu_pa / 1e3
+        );
+        println!(
+            "yield value τy = qu/2                {:>12.1} kPa",
+            s.yield_value_pa / 1e3
+        );
+        println!(
+            "yield parameter Cy                   {:>12.3e}",
+            s.yield_parameter
+        );
+        println!(
+            "critical shear rate γ̇c              {:>12.4e} 1/s",
+            s.critical_shear_rate_per_s
+        );
+        println!(
+            "plastic viscosity ηp = 2Cy τy/γ̇c    {:>12.1} Pa·s  (Eq. 8)",
+            s.plastic_viscosity_pa_s
+        );
+        println!(
+            "ε = 2Cy/(1 + 2Cy)                    {:>12.4e}      (Eq. 10)",
+            s.epsilon
+        );
+        println!(
+            "rigid viscosity ηp/ε                 {:>12.4e} Pa·s",
+            s.rigid_viscosity_pa_s
+        );
+    }
+    Ok(())
 }
 
 fn run_case(case: &Case, args: &RunArgs) -> Result<(), String> {

@@ -3,6 +3,7 @@
 
 pub mod case;
 pub mod cases;
+pub mod guideline;
 pub mod plots;
 pub mod run;
 pub mod units;

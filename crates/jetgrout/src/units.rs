@@ -17,6 +17,8 @@ pub enum Dimension {
     FlowRate,
     AngularVelocity,
     Compressibility,
+    /// Shear or strain rate.
+    Rate,
     Dimensionless,
 }
 
@@ -87,6 +89,7 @@ impl Dimension {
                 ("deg/s", PI / 180.0),
             ],
             Dimension::Compressibility => &[("1/Pa", 1.0), ("1/MPa", 1e-6), ("1/GPa", 1e-9)],
+            Dimension::Rate => &[("1/s", 1.0), ("1/min", 1.0 / 60.0), ("%/min", 1e-2 / 60.0)],
             Dimension::Dimensionless => &[("", 1.0), ("%", 1e-2)],
         }
     }
@@ -103,6 +106,7 @@ impl Dimension {
             Dimension::FlowRate => "a flow rate",
             Dimension::AngularVelocity => "a rotation speed",
             Dimension::Compressibility => "a compressibility",
+            Dimension::Rate => "a rate",
             Dimension::Dimensionless => "a pure number",
         }
     }

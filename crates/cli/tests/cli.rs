@@ -1,0 +1,71 @@
+//! The command line as a user meets it: outputs, and one message with exit code 2 on bad input.
+
+use std::process::{Command, Output};
+
+fn jetgrout(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_jetgrout"))
+        .args(args)
+        .output()
+        .expect("the jetgrout binary runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn params_json_has_the_guideline_numbers() {
+    let o = jetgrout(&["params", "--qu", "60kPa", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let get = |k: &str| v[k].as_f64().unwrap_or_else(|| panic!("key {k} missing"));
+    assert_eq!(get("yield_value_pa"), 30_000.0);
+    assert!((get("plastic_viscosity_pa_s") / 17_000.0 - 1.0).abs() < 0.005);
+    assert_eq!(get("yield_parameter"), 1e-4);
+    assert!((get("epsilon") - 2e-4 / 1.0002).abs() < 1e-12);
+    assert!((get("critical_shear_rate_per_s") - 3.54e-4).abs() < 1e-15);
+    assert!((get("rigid_viscosity_pa_s") / 8.476e7 - 1.0).abs() < 1e-3);
+}
+
+#[test]
+fn params_accepts_a_critical_shear_rate_with_units() {
+    let o = jetgrout(&[
+        "params",
+        "--qu=100 kPa",
+        "--critical-shear-rate",
+        "0.02124 1/min",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    // Table 3, last row: ηp = 28,250 Pa·s.
+    let eta = v["plastic_viscosity_pa_s"].as_f64().unwrap();
+    assert!((eta / 28_250.0 - 1.0).abs() < 1e-3, "{eta}");
+}
+
+#[test]
+fn bad_values_give_one_message_and_exit_code_2() {
+    for (args, expected) in [
+        (
+            vec!["params", "--qu=-3kPa"],
+            "unconfined compressive strength must be",
+        ),
+        (
+            vec!["params", "--qu", "60kPa", "--critical-shear-rate", "3mm"],
+            "--critical-shear-rate: unknown unit",
+        ),
+        (vec!["params", "--qu", "60 m"], "--qu: unknown unit"),
+        (vec!["run", "/nonexistent/case.toml"], "error:"),
+        (vec!["case", "show", "no-such-case"], "no embedded case"),
+    ] {
+        let o = jetgrout(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let e = stderr(&o);
+        assert!(e.contains(expected), "{args:?}: {e}");
+        assert_eq!(
+            e.trim().lines().count(),
+            1,
+            "{args:?}: one line expected, got {e}"
+        );
+    }
+}
