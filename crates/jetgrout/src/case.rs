@@ -1,7 +1,9 @@
 //! Case files (TOML): reading, unit conversion and checks, with errors that name the key and
 //! its line. See docs/case-file.md for every key.
 
+use crate::library;
 use crate::units::{Dimension, Quantity, to_si};
+use mps::Rheology;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use toml::Spanned;
@@ -43,6 +45,7 @@ struct RawCase {
     numerics: RawNumerics,
     #[serde(default)]
     output: RawOutput,
+    #[serde(default)]
     materials: BTreeMap<String, RawMaterial>,
     #[serde(rename = "region")]
     regions: Spanned<Vec<Spanned<RawRegion>>>,
@@ -96,6 +99,11 @@ struct RawOutput {
 struct RawMaterial {
     density: Q,
     viscosity: Option<Q>,
+    yield_stress: Option<Q>,
+    plastic_viscosity: Option<Q>,
+    yield_parameter: Option<Spanned<f64>>,
+    critical_shear_rate: Option<Q>,
+    surface_tension: Option<Q>,
 }
 
 #[derive(Deserialize, Debug)]
@@ -151,7 +159,8 @@ pub struct Region {
 pub struct MaterialSpec {
     pub name: String,
     pub density_kg_per_m3: f64,
-    pub viscosity_pa_s: f64,
+    pub rheology: Rheology,
+    pub surface_tension_n_per_m: f64,
 }
 
 /// Numerical settings, in SI; defaults in [`Numerics::default`].
@@ -522,23 +531,11 @@ impl Case {
 
         let mut materials = Vec::new();
         for (name, m) in &raw.materials {
-            let key = format!("materials.{name}");
-            materials.push(MaterialSpec {
-                name: name.clone(),
-                density_kg_per_m3: c.positive(
-                    &format!("{key}.density"),
-                    &m.density,
-                    Dimension::Density,
-                )?,
-                viscosity_pa_s: match &m.viscosity {
-                    Some(q) => c.positive(&format!("{key}.viscosity"), q, Dimension::Viscosity)?,
-                    None => 0.0,
-                },
-            });
+            materials.push(read_material(&c, name, m)?);
         }
         let mut regions = Vec::new();
         for (k, r) in raw.regions.get_ref().iter().enumerate() {
-            regions.push(read_region(&c, k, r, dimension, &materials)?);
+            regions.push(read_region(&c, k, r, dimension, &mut materials)?);
         }
         if !regions.iter().any(|r| r.kind == RegionKind::Fluid) {
             return c.err("region", raw.regions.span(), "the case has no fluid region");
@@ -582,12 +579,113 @@ impl Case {
     }
 }
 
+/// A `[materials.NAME]` table: Newtonian with `viscosity`, or Bingham bi-viscosity with
+/// `yield_stress`, `plastic_viscosity` and one of `yield_parameter`, `critical_shear_rate`.
+fn read_material(c: &Checker, name: &str, m: &RawMaterial) -> Result<MaterialSpec, CaseError> {
+    let key = |f: &str| format!("materials.{name}.{f}");
+    let density = c.positive(&key("density"), &m.density, Dimension::Density)?;
+    let surface_tension = match &m.surface_tension {
+        Some(q) => c.q(&key("surface_tension"), q, Dimension::SurfaceTension)?,
+        None => 0.0,
+    };
+    if surface_tension < 0.0 {
+        let span = m.surface_tension.as_ref().map_or(0..0, |q| q.span());
+        return c.err(&key("surface_tension"), span, "must not be negative");
+    }
+    let rheology = match (&m.yield_stress, &m.plastic_viscosity) {
+        (None, None) => {
+            for (field, given) in [
+                (
+                    "yield_parameter",
+                    m.yield_parameter.as_ref().map(|q| q.span()),
+                ),
+                (
+                    "critical_shear_rate",
+                    m.critical_shear_rate.as_ref().map(|q| q.span()),
+                ),
+            ] {
+                if let Some(span) = given {
+                    return c.err(
+                        &key(field),
+                        span,
+                        "needs yield_stress and plastic_viscosity (a Bingham material)",
+                    );
+                }
+            }
+            let viscosity_pa_s = match &m.viscosity {
+                Some(q) => c.positive(&key("viscosity"), q, Dimension::Viscosity)?,
+                None => 0.0,
+            };
+            Rheology::Newtonian { viscosity_pa_s }
+        }
+        (Some(tau), Some(eta)) => {
+            if let Some(v) = &m.viscosity {
+                return c.err(
+                    &key("viscosity"),
+                    v.span(),
+                    "a Bingham material takes plastic_viscosity, not viscosity",
+                );
+            }
+            let tau_pa = c.positive(&key("yield_stress"), tau, Dimension::Pressure)?;
+            let eta_pa_s = c.positive(&key("plastic_viscosity"), eta, Dimension::Viscosity)?;
+            let law = match (&m.yield_parameter, &m.critical_shear_rate) {
+                (Some(cy), None) => Rheology::bingham(tau_pa, eta_pa_s, *cy.get_ref())
+                    .map_err(|e| (key("yield_parameter"), cy.span(), e)),
+                (None, Some(rate)) => {
+                    let rate_per_s =
+                        c.positive(&key("critical_shear_rate"), rate, Dimension::Rate)?;
+                    Rheology::bingham_from_critical_shear_rate(tau_pa, eta_pa_s, rate_per_s)
+                        .map_err(|e| (key("critical_shear_rate"), rate.span(), e))
+                }
+                (Some(cy), Some(_)) => {
+                    return c.err(
+                        &key("yield_parameter"),
+                        cy.span(),
+                        "give yield_parameter or critical_shear_rate, not both (Eq. 8 links them)",
+                    );
+                }
+                (None, None) => {
+                    return c.err(
+                        &key("yield_stress"),
+                        tau.span(),
+                        "a Bingham material needs yield_parameter or critical_shear_rate",
+                    );
+                }
+            };
+            match law {
+                Ok(l) => l,
+                Err((k, span, e)) => return c.err(&k, span, e.to_string()),
+            }
+        }
+        (Some(tau), None) => {
+            return c.err(
+                &key("yield_stress"),
+                tau.span(),
+                "needs plastic_viscosity too",
+            );
+        }
+        (None, Some(eta)) => {
+            return c.err(
+                &key("plastic_viscosity"),
+                eta.span(),
+                "needs yield_stress too",
+            );
+        }
+    };
+    Ok(MaterialSpec {
+        name: name.to_string(),
+        density_kg_per_m3: density,
+        rheology,
+        surface_tension_n_per_m: surface_tension,
+    })
+}
+
 fn read_region(
     c: &Checker,
     k: usize,
     r: &Spanned<RawRegion>,
     dim: usize,
-    materials: &[MaterialSpec],
+    materials: &mut Vec<MaterialSpec>,
 ) -> Result<Region, CaseError> {
     let key = |f: &str| format!("region[{k}].{f}");
     let span = r.span();
@@ -597,18 +695,29 @@ fn read_region(
         .position(|m| &m.name == r.material.get_ref())
     {
         Some(m) => m,
-        None => {
-            let known: Vec<&str> = materials.iter().map(|m| m.name.as_str()).collect();
-            return c.err(
-                &key("material"),
-                r.material.span(),
-                format!(
-                    "unknown material \"{}\" (defined: {})",
-                    r.material.get_ref(),
-                    known.join(", ")
-                ),
-            );
-        }
+        None => match library::find(r.material.get_ref()) {
+            Some(m) => {
+                materials.push(m);
+                materials.len() - 1
+            }
+            None => {
+                let known: Vec<&str> = materials.iter().map(|m| m.name.as_str()).collect();
+                return c.err(
+                    &key("material"),
+                    r.material.span(),
+                    format!(
+                        "unknown material \"{}\" (defined: {}; library: {})",
+                        r.material.get_ref(),
+                        if known.is_empty() {
+                            "none".into()
+                        } else {
+                            known.join(", ")
+                        },
+                        library::names().join(", ")
+                    ),
+                );
+            }
+        },
     };
     let need_vec = |f: &str, v: &Option<Spanned<Vec<Quantity>>>| match v {
         Some(v) => c.vector(&key(f), v, dim, Dimension::Length),
@@ -727,7 +836,7 @@ max = ["250 mm", "0.5 m"]
     fn reads_a_good_case_in_si() {
         let c = Case::from_toml(GOOD, "good.toml").unwrap();
         assert_eq!(c.spacing_m, 0.01);
-        assert_eq!(c.materials[0].viscosity_pa_s, 1e-3);
+        assert_eq!(c.materials[0].rheology, mps::Rheology::Newtonian { viscosity_pa_s: 1e-3 });
         assert_eq!(
             c.regions[1].shape,
             RegionShape::Box {

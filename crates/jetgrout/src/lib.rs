@@ -4,6 +4,7 @@
 pub mod case;
 pub mod cases;
 pub mod guideline;
+pub mod library;
 pub mod plots;
 pub mod run;
 pub mod units;

@@ -141,7 +141,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Simulation<D>, RunError> {
     let materials = case
         .materials
         .iter()
-        .map(|m| Material::newtonian(&m.name, m.density_kg_per_m3, m.viscosity_pa_s))
+        .map(|m| Material::new(&m.name, m.density_kg_per_m3, m.rheology))
         .collect();
     Ok(Simulation::new(config, particles, materials))
 }

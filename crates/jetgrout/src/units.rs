@@ -19,6 +19,7 @@ pub enum Dimension {
     Compressibility,
     /// Shear or strain rate.
     Rate,
+    SurfaceTension,
     Dimensionless,
 }
 
@@ -90,6 +91,7 @@ impl Dimension {
             ],
             Dimension::Compressibility => &[("1/Pa", 1.0), ("1/MPa", 1e-6), ("1/GPa", 1e-9)],
             Dimension::Rate => &[("1/s", 1.0), ("1/min", 1.0 / 60.0), ("%/min", 1e-2 / 60.0)],
+            Dimension::SurfaceTension => &[("N/m", 1.0), ("mN/m", 1e-3)],
             Dimension::Dimensionless => &[("", 1.0), ("%", 1e-2)],
         }
     }
@@ -107,6 +109,7 @@ impl Dimension {
             Dimension::AngularVelocity => "a rotation speed",
             Dimension::Compressibility => "a compressibility",
             Dimension::Rate => "a rate",
+            Dimension::SurfaceTension => "a surface tension",
             Dimension::Dimensionless => "a pure number",
         }
     }

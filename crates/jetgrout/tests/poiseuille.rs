@@ -14,7 +14,7 @@ fn poiseuille_profile_matches_parabola() {
     let mut sim = build::<2>(&c).unwrap();
     run_to(&mut sim, c.end_time_s, |_| {});
     let (h, g) = (0.1, c.gravity_m_per_s2[0]);
-    let nu = c.materials[0].viscosity_pa_s / c.materials[0].density_kg_per_m3;
+    let nu = c.materials[0].rheology.rigid_viscosity_pa_s() / c.materials[0].density_kg_per_m3;
     let exact = |y: f64| g * y * (h - y) / (2.0 * nu);
     let peak = exact(0.5 * h);
     let p = &sim.particles;

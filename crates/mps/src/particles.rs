@@ -29,6 +29,10 @@ pub struct Particles<const D: usize> {
     /// Distance from a wall or dummy particle to the wall surface (m), zero for fluid: used to
     /// extrapolate the fluid velocity into walls (Morris et al. 1997).
     pub wall_distance_m: Vec<f64>,
+    /// Apparent viscosity (Pa·s) from the particle's rheology and shear rate.
+    pub viscosity_pa_s: Vec<f64>,
+    /// Shear rate γ̇ (1/s) of the last rheology update.
+    pub shear_rate_per_s: Vec<f64>,
 }
 
 impl<const D: usize> Particles<D> {
@@ -51,6 +55,8 @@ impl<const D: usize> Particles<D> {
         self.number_density.push(0.0);
         self.free_surface.push(false);
         self.wall_distance_m.push(0.0);
+        self.viscosity_pa_s.push(0.0);
+        self.shear_rate_per_s.push(0.0);
     }
 
     /// Appends a wall or dummy particle `wall_distance_m` behind the wall surface.
@@ -99,6 +105,8 @@ impl<const D: usize> Particles<D> {
         apply(&mut self.number_density, order);
         apply(&mut self.free_surface, order);
         apply(&mut self.wall_distance_m, order);
+        apply(&mut self.viscosity_pa_s, order);
+        apply(&mut self.shear_rate_per_s, order);
     }
 }
 

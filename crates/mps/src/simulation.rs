@@ -5,12 +5,14 @@ use crate::kernel::Kernel;
 use crate::material::Material;
 use crate::neighbours::Neighbours;
 use crate::particles::{Kind, Particles};
+use crate::rheology::ShearRateInvariant;
 use crate::solve::SolveStats;
+use crate::solve::SolverSettings;
 use crate::terms::collision::Collision;
 use crate::terms::free_surface::FreeSurface;
 use crate::terms::gravity::Gravity;
 use crate::terms::pressure::{PressureSettings, PressureSolver};
-use crate::terms::viscosity::ExplicitViscosity;
+use crate::terms::viscosity::{ExplicitViscosity, ImplicitViscosity, update_viscosity};
 use crate::terms::{Context, ExplicitTerm};
 use crate::vector::Vect;
 use rayon::prelude::*;
@@ -51,6 +53,19 @@ pub struct Config<const D: usize> {
     pub reorder_every: u64,
     /// A fluid particle faster than this stops the run (blow-up guard).
     pub max_velocity_m_per_s: f64,
+    pub viscosity: ViscosityScheme,
+    /// How the strain-rate tensor becomes the shear rate of the rheology laws.
+    pub shear_rate_invariant: ShearRateInvariant,
+}
+
+/// How the viscous term is integrated.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ViscosityScheme {
+    /// Explicit, limited to dt ≤ 0.2 l0²/ν by the largest viscosity of any material.
+    Explicit,
+    /// Backward Euler by PCG, with the viscosities of the start of the step (lagged); no
+    /// time-step limit.
+    Implicit(SolverSettings),
 }
 
 impl<const D: usize> Config<D> {
@@ -72,6 +87,11 @@ impl<const D: usize> Config<D> {
             neighbour_skin_ratio: 0.3,
             reorder_every: 25,
             max_velocity_m_per_s: 500.0,
+            viscosity: ViscosityScheme::Implicit(SolverSettings {
+                relative_tolerance: 1e-8,
+                max_iterations: 5000,
+            }),
+            shear_rate_invariant: ShearRateInvariant::default(),
         }
     }
 }
@@ -119,6 +139,8 @@ pub struct StepReport {
     pub dt_s: f64,
     pub pressure: SolveStats,
     pub collisions: usize,
+    /// The implicit viscosity solve (its slowest velocity component), if any.
+    pub viscosity: Option<SolveStats>,
     pub removed: usize,
     pub max_speed_m_per_s: f64,
     pub neighbour_rebuilds: u32,
@@ -130,6 +152,7 @@ pub struct Simulation<const D: usize> {
     pub particles: Particles<D>,
     pub materials: Vec<Material>,
     explicit: Vec<Box<dyn ExplicitTerm<D>>>,
+    implicit_viscosity: Option<ImplicitViscosity>,
     pressure: PressureSolver,
     neighbours: Neighbours<D>,
     time_s: f64,
@@ -140,14 +163,18 @@ pub struct Simulation<const D: usize> {
 }
 
 impl<const D: usize> Simulation<D> {
-    /// A simulation with the default explicit terms: gravity and explicit viscosity.
+    /// A simulation with gravity and the viscosity scheme of `config`.
     pub fn new(config: Config<D>, particles: Particles<D>, materials: Vec<Material>) -> Self {
-        let explicit: Vec<Box<dyn ExplicitTerm<D>>> = vec![
-            Box::new(Gravity {
-                acceleration_m_per_s2: config.gravity_m_per_s2,
-            }),
-            Box::new(ExplicitViscosity),
-        ];
+        let mut explicit: Vec<Box<dyn ExplicitTerm<D>>> = vec![Box::new(Gravity {
+            acceleration_m_per_s2: config.gravity_m_per_s2,
+        })];
+        let implicit_viscosity = match config.viscosity {
+            ViscosityScheme::Explicit => {
+                explicit.push(Box::new(ExplicitViscosity));
+                None
+            }
+            ViscosityScheme::Implicit(solver) => Some(ImplicitViscosity::new(solver)),
+        };
         let skin = config.neighbour_skin_ratio * config.kernel.spacing_m;
         let neighbours = Neighbours::new(config.kernel.re_max(), skin);
         let pressure = PressureSolver::new(config.pressure);
@@ -156,6 +183,7 @@ impl<const D: usize> Simulation<D> {
             particles,
             materials,
             explicit,
+            implicit_viscosity,
             pressure,
             neighbours,
             time_s: 0.0,
@@ -166,7 +194,7 @@ impl<const D: usize> Simulation<D> {
         }
     }
 
-    /// Replaces the explicit terms (the defaults are gravity and explicit viscosity).
+    /// Replaces the explicit terms (the defaults are gravity, and viscosity when explicit).
     pub fn set_explicit_terms(&mut self, terms: Vec<Box<dyn ExplicitTerm<D>>>) {
         self.explicit = terms;
     }
@@ -232,24 +260,35 @@ impl<const D: usize> Simulation<D> {
         }
         rebuilds += self.ensure_neighbours();
 
-        // 1. Explicit terms → predicted velocity and position.
+        // 1. Apparent viscosities, explicit terms, implicit viscosity → predicted velocity,
+        //    then predicted position.
         let mut acc = std::mem::take(&mut self.buffer);
         acc.clear();
         acc.resize(self.particles.len(), Vect::<D>::zeros());
-        {
-            let ctx = self.context(dt);
-            for term in &self.explicit {
-                term.accelerate(&ctx, &self.particles, &mut acc);
-            }
+        let ctx = context(&self.config, &self.materials, &self.neighbours, dt);
+        update_viscosity(&ctx, &mut self.particles, self.config.shear_rate_invariant);
+        for term in &self.explicit {
+            term.accelerate(&ctx, &self.particles, &mut acc);
         }
         let p = &mut self.particles;
         p.velocity
             .par_iter_mut()
-            .zip(p.position.par_iter_mut())
             .zip(acc.par_iter().zip(p.kind.par_iter()))
-            .for_each(|((u, x), (a, k))| {
+            .for_each(|(u, (a, k))| {
                 if *k == Kind::Fluid {
                     *u += a * dt;
+                }
+            });
+        let viscosity = self
+            .implicit_viscosity
+            .as_mut()
+            .and_then(|v| v.solve(&ctx, p));
+        p.velocity
+            .par_iter()
+            .zip(p.position.par_iter_mut())
+            .zip(p.kind.par_iter())
+            .for_each(|((u, x), k)| {
+                if *k == Kind::Fluid {
                     *x += *u * dt;
                 }
             });
@@ -278,6 +317,7 @@ impl<const D: usize> Simulation<D> {
             dt_s: dt,
             pressure: stats,
             collisions,
+            viscosity,
             removed,
             max_speed_m_per_s: self.max_speed,
             neighbour_rebuilds: rebuilds,

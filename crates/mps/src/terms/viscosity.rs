@@ -1,38 +1,40 @@
-//! Explicit viscous diffusion with the MPS Laplacian (Koshizuka & Oka 1996):
-//! a_i = (1/ρ_i) (2D/(λ n0)) Σ_j η_ij (u_j − u_i) w_ij, with the harmonic mean
-//! η_ij = 2 η_i η_j/(η_i + η_j) between materials. Walls take the fluid's viscosity and act as
-//! no-slip boundaries through the extrapolated wall velocity of Morris, Fox & Zhu (1997),
-//! J. Comput. Phys. 136, 214–226: a wall particle at distance d_j behind the wall surface
-//! carries u_j = u_w − (d_j/d_i)(u_i − u_w) for a fluid particle at distance d_i in front of
-//! it, i.e. u_i − u_j = (1 + d_j/d_i)(u_i − u_w), with d_i kept at or above l0/2 (the
-//! distance of the first fluid layer; Morris caps the factor instead, at 1.5, which on this
-//! lattice leaves a 6 % error in the Poiseuille profile). Walls simply at rest let the flow
-//! slip by about 0.7 l0 (a 14.6 % error in the same test).
+//! Viscous diffusion with the MPS Laplacian (Koshizuka & Oka 1996),
+//! ρ_i a_i = (2D/(λ n0)) Σ_j η_ij (u_j − u_i) w_ij, with the harmonic mean
+//! η_ij = 2 η_i η_j/(η_i + η_j) of the particles' apparent viscosities.
+//!
+//! Two forms behind the same physics:
+//! - [`ExplicitViscosity`], an [`ExplicitTerm`] limited to dt ≤ 0.2 l0²/ν;
+//! - [`ImplicitViscosity`], backward Euler solved by PCG, stable at any viscosity: it is what
+//!   makes the rigid ground of the bi-viscosity model (ηp/ε ≈ 8.5e7 Pa·s) affordable.
+//!
+//! Walls take the fluid's viscosity and act as no-slip boundaries through the extrapolated
+//! wall velocity of Morris, Fox & Zhu (1997), J. Comput. Phys. 136, 214–226: a wall particle
+//! at distance d_j behind the wall surface carries u_j = u_w − (d_j/d_i)(u_i − u_w) for a
+//! fluid particle at distance d_i in front of it, i.e. u_i − u_j = (1 + d_j/d_i)(u_i − u_w),
+//! with d_i kept at or above l0/2 (the distance of the first fluid layer; Morris caps the
+//! factor instead, at 1.5, which on this lattice leaves a 6 % error in the Poiseuille
+//! profile). Walls simply at rest let the flow slip by about 0.7 l0 (a 14.6 % error).
 
 use super::{Context, ExplicitTerm};
 use crate::neighbours::CHUNK;
 use crate::operators::for_each_within;
 use crate::particles::{Kind, Particles};
+use crate::rheology::ShearRateInvariant;
+use crate::solve::{Csr, Pcg, SolveStats, SolverSettings};
 use crate::vector::Vect;
+use nalgebra::SMatrix;
 use rayon::prelude::*;
 
 /// Diffusion number limit of the explicit scheme: dt ≤ C l0²/ν.
 const DIFFUSION_NUMBER: f64 = 0.2;
 
-/// The velocity difference u_i − u_j between fluid particle `i` and neighbour `j`, with the
-/// Morris extrapolation when `j` belongs to a wall. `fluid_wall_distance_m` is d_i.
+/// The factor f_ij with u_i − u_j = f_ij (u_i − u_w) for a wall neighbour `j` (1 for fluid).
 #[inline]
-pub fn velocity_difference<const D: usize>(
-    p: &Particles<D>,
-    i: usize,
-    j: usize,
-    fluid_wall_distance_m: f64,
-) -> Vect<D> {
-    let du = p.velocity[i] - p.velocity[j];
+fn wall_factor<const D: usize>(p: &Particles<D>, j: usize, fluid_wall_distance_m: f64) -> f64 {
     if p.kind[j] == Kind::Fluid {
-        du
+        1.0
     } else {
-        du * (1.0 + p.wall_distance_m[j] / fluid_wall_distance_m)
+        1.0 + p.wall_distance_m[j] / fluid_wall_distance_m
     }
 }
 
@@ -62,6 +64,76 @@ pub fn distance_to_wall<const D: usize>(
     d.max(0.5 * ctx.kernel.spacing_m)
 }
 
+/// η_ij between fluid particle `i` and neighbour `j` (a wall takes η_i).
+#[inline]
+fn pair_viscosity<const D: usize>(p: &Particles<D>, i: usize, j: usize) -> f64 {
+    let ei = p.viscosity_pa_s[i];
+    let ej = if p.kind[j] == Kind::Fluid {
+        p.viscosity_pa_s[j]
+    } else {
+        ei
+    };
+    if ei + ej > 0.0 {
+        2.0 * ei * ej / (ei + ej)
+    } else {
+        0.0
+    }
+}
+
+/// Updates every fluid particle's shear rate and apparent viscosity from the velocity field.
+///
+/// The velocity gradient is the MPS gradient with the corrective matrix of Randles &
+/// Libersky (1996) (exact for linear fields on any neighbour arrangement),
+/// ∇u_i = [Σ_j (u_j − u_i) r_ijᵀ w/r²] [Σ_j r_ij r_ijᵀ w/r²]⁻¹, with the Morris wall velocity;
+/// D = (∇u + ∇uᵀ)/2 and γ̇ = `invariant`(D). Newtonian materials skip the gradient.
+pub fn update_viscosity<const D: usize>(
+    ctx: &Context<D>,
+    p: &mut Particles<D>,
+    invariant: ShearRateInvariant,
+) {
+    let re = ctx.kernel.re_n;
+    let mut rates = std::mem::take(&mut p.shear_rate_per_s);
+    let mut etas = std::mem::take(&mut p.viscosity_pa_s);
+    let pp = &*p;
+    rates
+        .par_iter_mut()
+        .zip(etas.par_iter_mut())
+        .enumerate()
+        .with_min_len(CHUNK)
+        .for_each(|(i, (rate, eta))| {
+            let law = &ctx.materials[pp.material[i] as usize].rheology;
+            if pp.kind[i] != Kind::Fluid || law.critical_shear_rate_per_s().is_none() {
+                *rate = 0.0;
+                *eta = law.apparent_viscosity_pa_s(0.0);
+                return;
+            }
+            let di = distance_to_wall(ctx, pp, i, re);
+            let mut g = SMatrix::<f64, D, D>::zeros();
+            let mut m = SMatrix::<f64, D, D>::zeros();
+            for_each_within(
+                ctx.domain,
+                ctx.neighbours,
+                &pp.position,
+                i,
+                re,
+                |j, r, r2, w| {
+                    let du = (pp.velocity[i] - pp.velocity[j]) * wall_factor(pp, j, di);
+                    g -= du * r.transpose() * (w / r2);
+                    m += r * r.transpose() * (w / r2);
+                },
+            );
+            let grad = m
+                .try_inverse()
+                .map_or(SMatrix::<f64, D, D>::zeros(), |c| g * c);
+            let d = (grad + grad.transpose()) * 0.5;
+            *rate = invariant.of(&d);
+            *eta = law.apparent_viscosity_pa_s(*rate);
+        });
+    p.shear_rate_per_s = rates;
+    p.viscosity_pa_s = etas;
+}
+
+/// Explicit viscous acceleration from the particles' apparent viscosities.
 pub struct ExplicitViscosity;
 
 impl<const D: usize> ExplicitTerm<D> for ExplicitViscosity {
@@ -72,7 +144,6 @@ impl<const D: usize> ExplicitTerm<D> for ExplicitViscosity {
     fn accelerate(&self, ctx: &Context<D>, p: &Particles<D>, acc: &mut [Vect<D>]) {
         let re = ctx.kernel.re_lap;
         let coef = ctx.kernel.laplacian_coefficient();
-        let eta = |k: usize| ctx.materials[p.material[k] as usize].viscosity_pa_s;
         acc.par_iter_mut()
             .enumerate()
             .with_min_len(CHUNK)
@@ -80,7 +151,6 @@ impl<const D: usize> ExplicitTerm<D> for ExplicitViscosity {
                 if p.kind[i] != Kind::Fluid {
                     return;
                 }
-                let ei = eta(i);
                 let di = distance_to_wall(ctx, p, i, re);
                 let mut sum = Vect::<D>::zeros();
                 for_each_within(
@@ -90,13 +160,8 @@ impl<const D: usize> ExplicitTerm<D> for ExplicitViscosity {
                     i,
                     re,
                     |j, _, _, w| {
-                        let ej = if p.kind[j] == Kind::Fluid { eta(j) } else { ei };
-                        let e = if ei + ej > 0.0 {
-                            2.0 * ei * ej / (ei + ej)
-                        } else {
-                            0.0
-                        };
-                        sum -= velocity_difference(p, i, j, di) * (e * w);
+                        let du = (p.velocity[i] - p.velocity[j]) * wall_factor(p, j, di);
+                        sum -= du * (pair_viscosity(p, i, j) * w);
                     },
                 );
                 *a += sum * (coef / ctx.density(p, i));
@@ -107,8 +172,142 @@ impl<const D: usize> ExplicitTerm<D> for ExplicitViscosity {
         let nu = ctx
             .materials
             .iter()
-            .map(|m| m.kinematic_viscosity_m2_per_s())
+            .map(|m| m.max_kinematic_viscosity_m2_per_s())
             .fold(0.0, f64::max);
         (nu > 0.0).then(|| DIFFUSION_NUMBER * ctx.kernel.spacing_m.powi(2) / nu)
+    }
+}
+
+/// Backward-Euler viscosity, ρ_i u_i − Δt (2D/(λ n0)) Σ_j η_ij (u_j − u_i) w_ij = ρ_i u'_i,
+/// one symmetric positive definite system for all velocity components (the wall terms go to
+/// the diagonal and the right-hand side), solved component by component by Jacobi-PCG from
+/// the current velocity.
+pub struct ImplicitViscosity {
+    pub solver: SolverSettings,
+    matrix: Csr,
+    pcg: Pcg,
+    unknowns: Vec<u32>,
+    row_of: Vec<u32>,
+    rhs: Vec<Vec<f64>>,
+    solution: Vec<f64>,
+}
+
+const NO_ROW: u32 = u32::MAX;
+
+impl ImplicitViscosity {
+    pub fn new(solver: SolverSettings) -> Self {
+        Self {
+            solver,
+            matrix: Csr::default(),
+            pcg: Pcg::default(),
+            unknowns: Vec::new(),
+            row_of: Vec::new(),
+            rhs: Vec::new(),
+            solution: Vec::new(),
+        }
+    }
+
+    /// Replaces the fluid velocities by the solution; returns the stats of the slowest
+    /// component (its iteration count), or `None` when no fluid has viscosity.
+    pub fn solve<const D: usize>(
+        &mut self,
+        ctx: &Context<D>,
+        p: &mut Particles<D>,
+    ) -> Option<SolveStats> {
+        let Self {
+            solver,
+            matrix,
+            pcg,
+            unknowns,
+            row_of,
+            rhs,
+            solution,
+        } = self;
+        unknowns.clear();
+        row_of.clear();
+        for i in 0..p.len() {
+            if p.kind[i] == Kind::Fluid && p.viscosity_pa_s[i] > 0.0 {
+                row_of.push(unknowns.len() as u32);
+                unknowns.push(i as u32);
+            } else {
+                row_of.push(NO_ROW);
+            }
+        }
+        if unknowns.is_empty() {
+            return None;
+        }
+        let re = ctx.kernel.re_lap;
+        let scale = ctx.dt * ctx.kernel.laplacian_coefficient();
+        let (unknowns, row_of) = (&*unknowns, &*row_of);
+        let pp = &*p;
+        // Wall terms: Σ over walls of Δt c η w f, and the same times the wall velocity.
+        let walls: Vec<(f64, Vect<D>)> = unknowns
+            .par_iter()
+            .with_min_len(CHUNK)
+            .map(|&i| {
+                let i = i as usize;
+                let di = distance_to_wall(ctx, pp, i, re);
+                let (mut diag, mut push) = (0.0, Vect::<D>::zeros());
+                for_each_within(
+                    ctx.domain,
+                    ctx.neighbours,
+                    &pp.position,
+                    i,
+                    re,
+                    |j, _, _, w| {
+                        if row_of[j] == NO_ROW {
+                            let a = scale * pair_viscosity(pp, i, j) * w * wall_factor(pp, j, di);
+                            diag += a;
+                            push += pp.velocity[j] * a;
+                        }
+                    },
+                );
+                (diag, push)
+            })
+            .collect();
+        matrix.assemble(unknowns.len(), |row, cols, vals| {
+            let i = unknowns[row] as usize;
+            let mut diag = ctx.density(pp, i) + walls[row].0;
+            let at = cols.len();
+            cols.push(row as u32);
+            vals.push(0.0);
+            for_each_within(
+                ctx.domain,
+                ctx.neighbours,
+                &pp.position,
+                i,
+                re,
+                |j, _, _, w| {
+                    if row_of[j] != NO_ROW {
+                        let a = scale * pair_viscosity(pp, i, j) * w;
+                        diag += a;
+                        cols.push(row_of[j]);
+                        vals.push(-a);
+                    }
+                },
+            );
+            vals[at] = diag;
+        });
+        rhs.resize(D, Vec::new());
+        for (axis, b) in rhs.iter_mut().enumerate() {
+            b.clear();
+            b.extend(unknowns.iter().enumerate().map(|(row, &i)| {
+                let i = i as usize;
+                ctx.density(pp, i) * pp.velocity[i][axis] + walls[row].1[axis]
+            }));
+        }
+        let mut worst = SolveStats::default();
+        for (axis, b) in rhs.iter().enumerate() {
+            solution.clear();
+            solution.extend(unknowns.iter().map(|&i| p.velocity[i as usize][axis]));
+            let stats = pcg.solve(matrix, b, solution, *solver);
+            if stats.iterations >= worst.iterations {
+                worst = stats;
+            }
+            for (row, &i) in unknowns.iter().enumerate() {
+                p.velocity[i as usize][axis] = solution[row];
+            }
+        }
+        Some(worst)
     }
 }
