@@ -836,7 +836,12 @@ max = ["250 mm", "0.5 m"]
     fn reads_a_good_case_in_si() {
         let c = Case::from_toml(GOOD, "good.toml").unwrap();
         assert_eq!(c.spacing_m, 0.01);
-        assert_eq!(c.materials[0].rheology, mps::Rheology::Newtonian { viscosity_pa_s: 1e-3 });
+        assert_eq!(
+            c.materials[0].rheology,
+            mps::Rheology::Newtonian {
+                viscosity_pa_s: 1e-3
+            }
+        );
         assert_eq!(
             c.regions[1].shape,
             RegionShape::Box {

@@ -17,6 +17,10 @@ pub const CASES: &[(&str, &str)] = &[
         include_str!("../../../cases/hydrostatic-3d.toml"),
     ),
     ("poiseuille", include_str!("../../../cases/poiseuille.toml")),
+    (
+        "bingham-poiseuille",
+        include_str!("../../../cases/bingham-poiseuille.toml"),
+    ),
 ];
 
 /// The case `jetgrout run` runs without arguments.

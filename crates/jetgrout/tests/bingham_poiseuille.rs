@@ -1,0 +1,142 @@
+//! Issue 3, validation 2: plane Poiseuille flow of a Bingham fluid, regularised by the
+//! bi-viscosity model at Cy = 1e-4. With s the distance from the channel centre, h = H/2 and
+//! the plug half-width s0 = τy/(ρ g), the steady profile is
+//! u(s) = ρg (h² − s²)/(2ηp) − τy (h − s)/ηp for s ≥ s0, and u(s0) inside the plug
+//! (e.g. Bird, Dai & Yarusso 1983, Rev. Chem. Eng. 1, 1–70).
+//! Checked: the profile within 5 % of the plug velocity, and the plug width within 5 %.
+
+mod common;
+
+use common::{case, run_to, save, save_csv};
+use jetgrout::plots::{Plot, Series, Style};
+use jetgrout::run::build;
+use mps::{Kind, Rheology};
+
+#[test]
+fn bingham_poiseuille_profile_and_plug_match_the_analytical_solution() {
+    let c = case("bingham-poiseuille");
+    let mut sim = build::<2>(&c).unwrap();
+    run_to(&mut sim, c.end_time_s, |_| {});
+    // One more step to read its solver statistics.
+    let viscosity_iterations = sim
+        .step(1e-3)
+        .unwrap()
+        .viscosity
+        .map_or(0, |s| s.iterations);
+    let Rheology::Bingham {
+        yield_stress_pa: tau,
+        plastic_viscosity_pa_s: eta,
+        ..
+    } = c.materials[0].rheology
+    else {
+        panic!("Bingham material expected")
+    };
+    let (rho, g, h) = (
+        c.materials[0].density_kg_per_m3,
+        c.gravity_m_per_s2[0],
+        0.05,
+    );
+    let s0 = tau / (rho * g);
+    let exact = |y: f64| {
+        let s = (y - h).abs().max(s0);
+        rho * g * (h * h - s * s) / (2.0 * eta) - tau * (h - s) / eta
+    };
+    let plug_velocity = exact(h);
+    let p = &sim.particles;
+    let l0 = c.spacing_m;
+    let layers = (2.0 * h / l0).round() as usize;
+    let mut sums = vec![(0.0, 0.0, 0usize); layers];
+    for i in (0..p.len()).filter(|&i| p.kind[i] == Kind::Fluid) {
+        let k = ((p.position[i][1] / l0).floor().max(0.0) as usize).min(layers - 1);
+        sums[k].0 += p.velocity[i][0];
+        sums[k].1 += p.shear_rate_per_s[i];
+        sums[k].2 += 1;
+    }
+    let rows: Vec<Vec<f64>> = sums
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| s.2 > 0)
+        .map(|(k, s)| {
+            let y = (k as f64 + 0.5) * l0;
+            vec![y, s.0 / s.2 as f64, exact(y), s.1 / s.2 as f64]
+        })
+        .collect();
+    let worst = rows
+        .iter()
+        .map(|r| (r[1] - r[2]).abs() / plug_velocity)
+        .fold(0.0, f64::max);
+    // Plug edge: in the sheared zone γ̇(s) = (ρ g s − τy)/ηp is linear. The kernel smooths
+    // γ̇ over about re around the yield surface, so the line is fitted (twice) to the layers
+    // of the lower half more than re outside the edge found by the first fit, which uses
+    // every layer sheared above 20 γ̇c.
+    let critical = c.materials[0].rheology.critical_shear_rate_per_s().unwrap();
+    let fit_zero = |min_s: f64| {
+        let pts: Vec<(f64, f64)> = rows
+            .iter()
+            .filter(|r| r[0] < h && r[3] > 20.0 * critical && h - r[0] > min_s)
+            .map(|r| (h - r[0], r[3]))
+            .collect();
+        let n = pts.len() as f64;
+        let (sx, sy) = pts.iter().fold((0.0, 0.0), |a, p| (a.0 + p.0, a.1 + p.1));
+        let (sxx, sxy) = pts
+            .iter()
+            .fold((0.0, 0.0), |a, p| (a.0 + p.0 * p.0, a.1 + p.0 * p.1));
+        let slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+        let intercept = (sy - slope * sx) / n;
+        (-intercept / slope, slope, pts.len())
+    };
+    let first = fit_zero(0.0).0;
+    let (plug_half_width, slope, fitted) = fit_zero(first + sim.config.kernel.re_n);
+    let plug_error = (plug_half_width - s0).abs() / s0;
+    println!(
+        "Bingham Poiseuille: worst layer error {:.2}% of the plug velocity {plug_velocity:.4} m/s; plug width {:.2} mm (exact {:.2} mm, {:.2}% off); shear-rate slope {slope:.2} 1/(m s) (exact {:.2}) over {fitted} layers; viscosity PCG {} iterations",
+        100.0 * worst,
+        2e3 * plug_half_width,
+        2e3 * s0,
+        100.0 * plug_error,
+        rho * g / eta,
+        viscosity_iterations
+    );
+    save_csv(
+        "bingham-poiseuille-profile.csv",
+        "y_m,u_mps_m_per_s,u_exact_m_per_s,shear_rate_mps_per_s",
+        &rows,
+    );
+    save(
+        &Plot {
+            title: "Bingham plane Poiseuille flow (Cy = 1e-4), steady profile".into(),
+            x_label: "y (m)".into(),
+            y_label: "u (m/s)".into(),
+            series: vec![
+                Series {
+                    label: "MPS, layer mean".into(),
+                    points: rows.iter().map(|r| (r[0], r[1])).collect(),
+                    style: Style::Markers,
+                },
+                Series {
+                    label: "Bingham, exact (plug |y − H/2| < τy/ρg)".into(),
+                    points: (0..=100)
+                        .map(|k| {
+                            let y = 2.0 * h * k as f64 / 100.0;
+                            (y, exact(y))
+                        })
+                        .collect(),
+                    style: Style::Line,
+                },
+            ],
+            x_range: None,
+            y_range: None,
+        },
+        "bingham-poiseuille-profile.png",
+    );
+    assert!(
+        worst < 0.05,
+        "profile off by {:.2}% of the plug velocity",
+        100.0 * worst
+    );
+    assert!(
+        plug_error < 0.05,
+        "plug width off by {:.2}%",
+        100.0 * plug_error
+    );
+}
