@@ -125,6 +125,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Simulation<D>, RunError> {
     config.max_time_step_s = case.max_time_step_s;
     config.min_time_step_s = case.min_time_step_s;
     config.pressure.source_blend = n.source_blend;
+    config.pressure.max_density_error = n.max_density_error;
     config.pressure.compressibility_per_pa = n.compressibility_per_pa;
     config.pressure.solver.relative_tolerance = n.ppe_tolerance;
     config.pressure.solver.max_iterations = n.ppe_max_iterations;

@@ -3,7 +3,8 @@
 //! The PPE is written for several densities, ∇·(∇p/ρ) − α p/Δt² = RHS, with the mixed
 //! source term of Tanaka & Masunaga (2010), J. Comput. Phys. 229, 4279–4290:
 //!
-//! RHS_i = (1 − γ)/Δt ⟨∇·u*⟩_i − γ/Δt² (n*_i − n0)/n0,
+//! RHS_i = (1 − γ)/Δt ⟨∇·u*⟩_i − γ/Δt² (n*_i − n0)/n0 (the density error limited to
+//! ±`max_density_error`),
 //!
 //! and the weak-compressibility term α p/Δt² of Ikeda et al. (2001). The pair coefficient
 //! uses the interface density 2/(ρ_i + ρ_j) (Shakibaeinia & Jin 2012), which keeps the matrix
@@ -29,6 +30,11 @@ pub struct PressureSettings {
     pub solver: SolverSettings,
     /// Set negative pressures to zero after the solve (suppresses tensile clumping).
     pub clamp_negative: bool,
+    /// The density error |n* − n0|/n0 the source term acts on is limited to this. The kernel
+    /// w = re/r − 1 is singular, so two particles pushed together give an unbounded n* and,
+    /// through γ/Δt², an explosive pressure (a slumping Bingham block blew up this way at
+    /// Δt = 10 ms); such pair defects are left to the collision treatment.
+    pub max_density_error: f64,
 }
 
 impl Default for PressureSettings {
@@ -41,6 +47,7 @@ impl Default for PressureSettings {
                 max_iterations: 2000,
             },
             clamp_negative: true,
+            max_density_error: 0.2,
         }
     }
 }
@@ -121,6 +128,7 @@ impl PressureSolver {
         let lap = k.laplacian_coefficient();
         let dt = ctx.dt;
         let gamma = self.settings.source_blend;
+        let cap = self.settings.max_density_error;
         let shift = self.settings.compressibility_per_pa / (dt * dt);
         let (row_of, unknowns) = (&self.row_of, &self.unknowns);
         self.matrix.assemble(unknowns.len(), |row, cols, vals| {
@@ -153,7 +161,7 @@ impl PressureSolver {
             .par_extend(unknowns.par_iter().with_min_len(CHUNK).map(|&i| {
                 let i = i as usize;
                 let div = divergence(ctx.domain, k, ctx.neighbours, &p.position, &p.velocity, i);
-                let compression = (p.number_density[i] - k.n0) / k.n0;
+                let compression = ((p.number_density[i] - k.n0) / k.n0).clamp(-cap, cap);
                 -(1.0 - gamma) / dt * div + gamma / (dt * dt) * compression
             }));
     }

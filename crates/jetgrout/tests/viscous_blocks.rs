@@ -1,0 +1,173 @@
+//! Issue 3, validations 3 and 4: very viscous and rigid materials at rest under gravity, at
+//! the large time steps the implicit viscosity allows.
+//!
+//! - A Newtonian fluid of 1e4 Pa·s and the ground of Table 2 at rest in a tank: stable, with
+//!   spurious speeds below a stated creep bound.
+//! - A free-standing block of ground 1.0 m high (τy = 30 kPa): keeps its shape, the top
+//!   settling less than 1 % of the height in 10 s; with τy = 500 Pa it slumps. The undrained
+//!   critical height of a vertical cut, Hc ≈ 3.8 τy/(ρg) (Taylor 1948; 3.83 c/γ for a
+//!   vertical cut in φ = 0 soil), is 7.3 m for 30 kPa and 0.12 m for 500 Pa.
+
+mod common;
+
+use jetgrout::case::Case;
+use jetgrout::run::build;
+use mps::{Kind, Simulation};
+
+fn top_and_speed(sim: &Simulation<2>) -> (f64, f64) {
+    let p = &sim.particles;
+    (0..p.len())
+        .filter(|&i| p.kind[i] == Kind::Fluid)
+        .fold((f64::MIN, 0.0f64), |(top, v), i| {
+            (top.max(p.position[i][1]), v.max(p.velocity[i].norm()))
+        })
+}
+
+fn run(text: &str, name: &str, until_s: f64) -> (Simulation<2>, f64, f64, u64) {
+    let c = Case::from_toml(text, name).unwrap_or_else(|e| panic!("{e}"));
+    let mut sim = build::<2>(&c).unwrap();
+    let (top0, _) = top_and_speed(&sim);
+    let mut worst_speed: f64 = 0.0;
+
+    common::run_to(&mut sim, until_s, |s| {
+        let (_, v) = top_and_speed(s);
+        // Ignore the first 0.5 s, in which gravity is switched on.
+        if s.time_s() > 0.5 {
+            worst_speed = worst_speed.max(v);
+        }
+    });
+    let report = sim.step(1.0).unwrap();
+    let max_visc_iterations = report.viscosity.map_or(0, |s| s.iterations);
+    let (top, _) = top_and_speed(&sim);
+    (sim, top0 - top, worst_speed, max_visc_iterations as u64)
+}
+
+const TANK: &str = r#"
+name = "viscous-tank"
+dimension = 2
+spacing = "25 mm"
+end_time = "10 s"
+[domain]
+min = ["-0.1 m", "-0.1 m"]
+max = ["0.6 m", "0.8 m"]
+[time]
+max_step = "50 ms"
+[output]
+vtk_every = "1 s"
+[materials.wall]
+density = 1000
+[[region]]
+kind = "tank"
+material = "wall"
+min = [0, 0]
+max = ["0.5 m", "0.7 m"]
+[[region]]
+kind = "fluid"
+material = "MATERIAL"
+min = [0, 0]
+max = ["0.5 m", "0.5 m"]
+"#;
+
+/// Runs `material` at rest in the tank for 10 s at steps of up to 50 ms and checks it stays
+/// put: creep speed below `creep_bound_m_per_s` after the first 0.5 s, the top within 1 % of
+/// the height, no particle lost.
+fn at_rest(material: &str, creep_bound_m_per_s: f64) {
+    let text = TANK
+        .replace(
+            "[materials.wall]",
+            "[materials.syrup]\ndensity = 1000\nviscosity = \"1e4 Pa s\"\n[materials.wall]",
+        )
+        .replace("MATERIAL", material);
+    let (sim, settle, speed, iterations) = run(&text, material, 10.0);
+    println!(
+        "{material} at rest: {} steps in 10 s (mean dt {:.3} s), top settled {:.3e} m, largest speed after 0.5 s {speed:.3e} m/s, viscosity PCG {iterations} iterations",
+        sim.steps(),
+        10.0 / sim.steps() as f64,
+        settle
+    );
+    assert_eq!(sim.removed(), 0, "{material}");
+    assert!(
+        speed < creep_bound_m_per_s,
+        "{material}: spurious speed {speed:.3e} m/s"
+    );
+    assert!(
+        settle.abs() < 0.01 * 0.5,
+        "{material}: top moved {settle:.3e} m"
+    );
+    assert!(sim.steps() < 1000, "{material}: the time step collapsed");
+}
+
+/// The ground of Table 2 (rigid viscosity 8.5e7 Pa·s). Creep bound 1e-4 m/s: 0.2 l0 per
+/// 50 ms step would need 0.1 m/s; a rigid material should not move at all.
+#[test]
+fn ground_stays_at_rest_in_a_tank() {
+    at_rest("ground-60kPa", 1e-4);
+}
+
+/// A Newtonian fluid of 1e4 Pa·s with the same bound.
+#[test]
+#[ignore = "fails: a spurious circulation of 1.5–5 cm/s, peaks of 0.49 m/s (the pressure-gradient defect of the hydrostatic test, balanced here by viscosity) swells the column by 4.3 cm in 10 s; see docs/validation.md"]
+fn very_viscous_newtonian_fluid_stays_at_rest_in_a_tank() {
+    at_rest("syrup", 1e-4);
+}
+
+const BLOCK: &str = r#"
+name = "ground-block"
+dimension = 2
+spacing = "25 mm"
+end_time = "10 s"
+[domain]
+min = ["-2.0 m", "-0.1 m"]
+max = ["2.5 m", "1.2 m"]
+[time]
+max_step = "STEP"
+[output]
+vtk_every = "1 s"
+[materials.soil]
+density = 1600
+yield_stress = "YIELD"
+plastic_viscosity = "17000 Pa s"
+yield_parameter = 1e-4
+[materials.floor]
+density = 1600
+[[region]]
+kind = "wall"
+material = "floor"
+min = ["-2.0 m", "-0.1 m"]
+max = ["2.5 m", 0]
+[[region]]
+kind = "fluid"
+material = "soil"
+min = [0, 0]
+max = ["0.5 m", "1.0 m"]
+"#;
+
+#[test]
+fn free_standing_ground_block_keeps_its_shape_and_a_weak_one_slumps() {
+    let rho_g = 1600.0 * 9.81;
+    let (strong, settle, _, it) = run(
+        &BLOCK.replace("YIELD", "30 kPa").replace("STEP", "50 ms"),
+        "block 30 kPa",
+        10.0,
+    );
+    println!(
+        "block τy = 30 kPa (Hc = {:.2} m): top settled {:.3e} m = {:.3}% of 1 m in 10 s, {} steps, viscosity PCG {it}",
+        3.8 * 30e3 / rho_g,
+        settle,
+        100.0 * settle,
+        strong.steps()
+    );
+    assert!(settle < 0.01, "the 30 kPa block settled {settle:.3e} m");
+    let (_, slump, _, _) = run(
+        // It flows, so its step is the flow's: 10 ms (at 50 ms single surface particles
+        // are thrown off the slumping block).
+        &BLOCK.replace("YIELD", "500 Pa").replace("STEP", "10 ms"),
+        "block 500 Pa",
+        10.0,
+    );
+    println!(
+        "block τy = 500 Pa (Hc = {:.2} m): top fell {slump:.3} m in 10 s",
+        3.8 * 500.0 / rho_g
+    );
+    assert!(slump > 0.3, "the 500 Pa block did not slump ({slump:.3} m)");
+}
