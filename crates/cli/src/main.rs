@@ -207,6 +207,9 @@ fn params(qu: &str, yield_parameter: f64, rate: Option<&str>, json: bool) -> Res
 }
 
 fn run_case(case: &Case, args: &RunArgs) -> Result<(), String> {
+    for w in &case.warnings {
+        eprintln!("warning: {w}");
+    }
     if let Some(s) = args.csv_every
         && !(s > 0.0 && s.is_finite())
     {

@@ -230,7 +230,12 @@ pub struct Case {
     pub csv_every_s: Option<f64>,
     pub materials: Vec<MaterialSpec>,
     pub regions: Vec<Region>,
+    /// Legal but doubtful settings, for the user to read (the CLI prints them).
+    pub warnings: Vec<String>,
 }
+
+/// Above this yield parameter the guideline finds that soil does not keep its shape.
+pub const YIELD_PARAMETER_WARNING: f64 = 1e-3;
 
 struct Checker<'a> {
     source: &'a str,
@@ -584,6 +589,18 @@ impl Case {
             numerics,
             vtk_every_s,
             csv_every_s,
+            warnings: materials
+                .iter()
+                .filter_map(|m| match m.rheology {
+                    Rheology::Bingham {
+                        yield_parameter, ..
+                    } if yield_parameter > YIELD_PARAMETER_WARNING => Some(format!(
+                        "{source_name}: materials.{}.yield_parameter = {yield_parameter:e} is above {YIELD_PARAMETER_WARNING:e}; the guideline finds that soil does not keep its shape there",
+                        m.name
+                    )),
+                    _ => None,
+                })
+                .collect(),
             materials,
             regions,
         })
@@ -861,6 +878,88 @@ max = ["250 mm", "0.5 m"]
             }
         );
         assert_eq!(c.gravity_m_per_s2, vec![0.0, -9.81]);
+    }
+
+    const BINGHAM: &str = "[materials.soil]\ndensity = 1600\nyield_stress = \"30 kPa\"\nplastic_viscosity = \"17000 Pa s\"\nCY\n[materials.water]";
+
+    fn with_soil(cy: &str) -> String {
+        GOOD.replace("[materials.water]", &BINGHAM.replace("CY", cy))
+            .replace(
+                "kind = \"fluid\"\nmaterial = \"water\"",
+                "kind = \"fluid\"\nmaterial = \"soil\"",
+            )
+    }
+
+    #[test]
+    fn bingham_materials_are_read_checked_and_warned_about() {
+        let c = Case::from_toml(&with_soil("yield_parameter = 1e-4"), "c.toml").unwrap();
+        let soil = c.materials.iter().find(|m| m.name == "soil").unwrap();
+        assert_eq!(
+            soil.rheology,
+            mps::Rheology::bingham(30e3, 17e3, 1e-4).unwrap()
+        );
+        assert!(c.warnings.is_empty());
+        let c = Case::from_toml(
+            &with_soil("critical_shear_rate = \"3.5294e-4 1/s\""),
+            "c.toml",
+        )
+        .unwrap();
+        let Rheology::Bingham {
+            yield_parameter, ..
+        } = c
+            .materials
+            .iter()
+            .find(|m| m.name == "soil")
+            .unwrap()
+            .rheology
+        else {
+            panic!()
+        };
+        assert!((yield_parameter - 1e-4).abs() < 1e-8);
+        let c = Case::from_toml(&with_soil("yield_parameter = 2e-3"), "c.toml").unwrap();
+        assert_eq!(c.warnings.len(), 1);
+        assert!(
+            c.warnings[0].contains("materials.soil.yield_parameter"),
+            "{:?}",
+            c.warnings
+        );
+        let e = error_of(&with_soil("yield_parameter = -1e-4"));
+        assert!(
+            e.contains("materials.soil.yield_parameter") && e.contains("above zero"),
+            "{e}"
+        );
+        let e = error_of(&with_soil(
+            "yield_parameter = 1e-4\ncritical_shear_rate = 0.001",
+        ));
+        assert!(e.contains("not both"), "{e}");
+        let e = error_of(&with_soil(""));
+        assert!(
+            e.contains("needs yield_parameter or critical_shear_rate"),
+            "{e}"
+        );
+        let e = error_of(&with_soil("yield_parameter = 1e-4\nviscosity = 3"));
+        assert!(e.contains("plastic_viscosity, not viscosity"), "{e}");
+    }
+
+    #[test]
+    fn library_materials_need_no_table() {
+        let text = GOOD.replace(
+            "kind = \"fluid\"\nmaterial = \"water\"",
+            "kind = \"fluid\"\nmaterial = \"ground-60kPa\"",
+        );
+        let c = Case::from_toml(&text, "c.toml").unwrap();
+        let g = &c.materials[c.regions[1].material];
+        assert_eq!(g.name, "ground-60kPa");
+        assert_eq!(g.density_kg_per_m3, 1600.0);
+        let e = error_of(&GOOD.replace(
+            "kind = \"fluid\"\nmaterial = \"water\"",
+            "kind = \"fluid\"\nmaterial = \"granite\"",
+        ));
+        assert!(
+            e.contains("unknown material \"granite\"")
+                && e.contains("library: water, cement-slurry, ground-60kPa"),
+            "{e}"
+        );
     }
 
     fn error_of(text: &str) -> String {
