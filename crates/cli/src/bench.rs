@@ -1,5 +1,6 @@
-//! `jetgrout bench`: particle-steps per second and PPE iterations of the dam-break cases at
-//! several resolutions, on all cores. Fixed end times keep each run to seconds.
+//! `jetgrout bench`: particle-steps per second, PPE and implicit-viscosity iterations of the
+//! dam-break cases at several resolutions and of the 3D tank with the Table 2 materials (the
+//! rigid ground, 8.5e7 Pa·s), on all cores. Fixed end times keep each run to seconds.
 
 use jetgrout::case::Case;
 use jetgrout::cases;
@@ -11,13 +12,21 @@ const RUNS: &[(&str, f64, f64)] = &[
     ("dam-break", 0.0018, 0.005),
     ("dam-break-3d", 0.0125, 0.02),
     ("dam-break-3d", 0.0075, 0.005),
+    ("three-materials-3d", 0.015, 0.05),
 ];
 
 pub fn run(quick: bool) -> Result<(), String> {
     println!("threads: {}", rayon::current_num_threads());
     println!(
-        "{:14} {:>10} {:>10} {:>7} {:>14} {:>8} {:>7}",
-        "case", "spacing_m", "particles", "steps", "particle-st/s", "CG mean", "CG max"
+        "{:18} {:>10} {:>10} {:>7} {:>14} {:>8} {:>7} {:>10}",
+        "case",
+        "spacing_m",
+        "particles",
+        "steps",
+        "particle-st/s",
+        "CG mean",
+        "CG max",
+        "visc mean"
     );
     let dir = std::env::temp_dir().join(format!("jetgrout-bench-{}", std::process::id()));
     for &(name, spacing, end) in RUNS.iter().filter(|r| !quick || r.1 >= 0.006) {
@@ -32,14 +41,15 @@ pub fn run(quick: bool) -> Result<(), String> {
         };
         let s = runner::run(&case, &opts, &mut |_| {}).map_err(|e| e.to_string())?;
         println!(
-            "{:14} {:>10} {:>10} {:>7} {:>14.3e} {:>8.1} {:>7}",
+            "{:18} {:>10} {:>10} {:>7} {:>14.3e} {:>8.1} {:>7} {:>10.1}",
             name,
             spacing,
             s.particles,
             s.steps,
             s.particle_steps_per_s,
             s.mean_cg_iterations,
-            s.max_cg_iterations
+            s.max_cg_iterations,
+            s.mean_viscosity_iterations
         );
     }
     std::fs::remove_dir_all(&dir).ok();

@@ -21,6 +21,10 @@ pub const CASES: &[(&str, &str)] = &[
         "bingham-poiseuille",
         include_str!("../../../cases/bingham-poiseuille.toml"),
     ),
+    (
+        "three-materials-3d",
+        include_str!("../../../cases/three-materials-3d.toml"),
+    ),
 ];
 
 /// The case `jetgrout run` runs without arguments.

@@ -200,6 +200,10 @@ pub struct Summary {
     pub max_cg_iterations: usize,
     pub max_cg_relative_residual: f64,
     pub unconverged_solves: u64,
+    /// Mean and largest PCG iterations of the implicit viscosity (slowest component); zero
+    /// when the viscosity is explicit.
+    pub mean_viscosity_iterations: f64,
+    pub max_viscosity_iterations: usize,
     pub neighbour_list_builds: u64,
     pub threads: usize,
     pub vtk_frames: usize,
@@ -303,6 +307,7 @@ fn run_dim<const D: usize>(
     let (mut next_vtk, mut next_csv) = (0.0, 0.0);
     let (mut cg_total, mut cg_max, mut res_max, mut unconverged, mut particle_steps) =
         (0u64, 0usize, 0.0f64, 0u64, 0f64);
+    let (mut visc_total, mut visc_max) = (0u64, 0usize);
     let started = Instant::now();
     let eps = 1e-12 * case.end_time_s;
     let mut failure = None;
@@ -333,6 +338,11 @@ fn run_dim<const D: usize>(
                 cg_max = cg_max.max(r.pressure.iterations);
                 res_max = res_max.max(r.pressure.relative_residual);
                 unconverged += u64::from(!r.pressure.converged);
+                if let Some(v) = r.viscosity {
+                    visc_total += v.iterations as u64;
+                    visc_max = visc_max.max(v.iterations);
+                    unconverged += u64::from(!v.converged);
+                }
                 progress(&Progress {
                     time_s: r.time_s,
                     end_time_s: case.end_time_s,
@@ -378,6 +388,12 @@ fn run_dim<const D: usize>(
             0.0
         },
         max_cg_iterations: cg_max,
+        mean_viscosity_iterations: if steps > 0 {
+            visc_total as f64 / steps as f64
+        } else {
+            0.0
+        },
+        max_viscosity_iterations: visc_max,
         max_cg_relative_residual: res_max,
         unconverged_solves: unconverged,
         neighbour_list_builds: sim.neighbour_builds(),

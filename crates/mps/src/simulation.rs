@@ -66,6 +66,9 @@ pub enum ViscosityScheme {
     /// Backward Euler by PCG, with the viscosities of the start of the step (lagged); no
     /// time-step limit.
     Implicit(SolverSettings),
+    /// Explicit when its limit, for the largest viscosity of any material, is no shorter than
+    /// the user's largest time step (water at the usual spacings); implicit otherwise.
+    Auto(SolverSettings),
 }
 
 impl<const D: usize> Config<D> {
@@ -87,7 +90,7 @@ impl<const D: usize> Config<D> {
             neighbour_skin_ratio: 0.3,
             reorder_every: 25,
             max_velocity_m_per_s: 500.0,
-            viscosity: ViscosityScheme::Implicit(SolverSettings {
+            viscosity: ViscosityScheme::Auto(SolverSettings {
                 relative_tolerance: 1e-8,
                 max_iterations: 5000,
             }),
@@ -168,12 +171,29 @@ impl<const D: usize> Simulation<D> {
         let mut explicit: Vec<Box<dyn ExplicitTerm<D>>> = vec![Box::new(Gravity {
             acceleration_m_per_s2: config.gravity_m_per_s2,
         })];
-        let implicit_viscosity = match config.viscosity {
+        let scheme = match config.viscosity {
+            ViscosityScheme::Auto(solver) => {
+                let nu = materials
+                    .iter()
+                    .map(Material::max_kinematic_viscosity_m2_per_s)
+                    .fold(0.0, f64::max);
+                let limit = ExplicitViscosity::time_step_limit(config.kernel.spacing_m, nu);
+                if limit >= config.max_time_step_s {
+                    ViscosityScheme::Explicit
+                } else {
+                    ViscosityScheme::Implicit(solver)
+                }
+            }
+            other => other,
+        };
+        let implicit_viscosity = match scheme {
+            ViscosityScheme::Implicit(solver) | ViscosityScheme::Auto(solver) => {
+                Some(ImplicitViscosity::new(solver))
+            }
             ViscosityScheme::Explicit => {
                 explicit.push(Box::new(ExplicitViscosity));
                 None
             }
-            ViscosityScheme::Implicit(solver) => Some(ImplicitViscosity::new(solver)),
         };
         let skin = config.neighbour_skin_ratio * config.kernel.spacing_m;
         let neighbours = Neighbours::new(config.kernel.re_max(), skin);

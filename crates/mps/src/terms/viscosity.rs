@@ -136,6 +136,17 @@ pub fn update_viscosity<const D: usize>(
 /// Explicit viscous acceleration from the particles' apparent viscosities.
 pub struct ExplicitViscosity;
 
+impl ExplicitViscosity {
+    /// The stable step 0.2 l0²/ν for kinematic viscosity `nu` (infinite without viscosity).
+    pub fn time_step_limit(spacing_m: f64, nu_m2_per_s: f64) -> f64 {
+        if nu_m2_per_s > 0.0 {
+            DIFFUSION_NUMBER * spacing_m * spacing_m / nu_m2_per_s
+        } else {
+            f64::INFINITY
+        }
+    }
+}
+
 impl<const D: usize> ExplicitTerm<D> for ExplicitViscosity {
     fn name(&self) -> &'static str {
         "viscosity (explicit)"
@@ -174,7 +185,7 @@ impl<const D: usize> ExplicitTerm<D> for ExplicitViscosity {
             .iter()
             .map(|m| m.max_kinematic_viscosity_m2_per_s())
             .fold(0.0, f64::max);
-        (nu > 0.0).then(|| DIFFUSION_NUMBER * ctx.kernel.spacing_m.powi(2) / nu)
+        (nu > 0.0).then(|| ExplicitViscosity::time_step_limit(ctx.kernel.spacing_m, nu))
     }
 }
 
