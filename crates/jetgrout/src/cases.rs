@@ -25,6 +25,10 @@ pub const CASES: &[(&str, &str)] = &[
         "three-materials-3d",
         include_str!("../../../cases/three-materials-3d.toml"),
     ),
+    (
+        "square-drop",
+        include_str!("../../../cases/square-drop.toml"),
+    ),
 ];
 
 /// The case `jetgrout run` runs without arguments.

@@ -142,7 +142,10 @@ pub fn build<const D: usize>(case: &Case) -> Result<Simulation<D>, RunError> {
     let materials = case
         .materials
         .iter()
-        .map(|m| Material::new(&m.name, m.density_kg_per_m3, m.rheology))
+        .map(|m| {
+            Material::new(&m.name, m.density_kg_per_m3, m.rheology)
+                .with_surface_tension(m.surface_tension_n_per_m)
+        })
         .collect();
     Ok(Simulation::new(config, particles, materials))
 }

@@ -9,6 +9,8 @@ pub struct Material {
     pub name: String,
     pub density_kg_per_m3: f64,
     pub rheology: Rheology,
+    /// Surface tension against the empty space of a free surface (N/m).
+    pub surface_tension_n_per_m: f64,
 }
 
 impl Material {
@@ -25,7 +27,14 @@ impl Material {
             name: name.to_string(),
             density_kg_per_m3,
             rheology,
+            surface_tension_n_per_m: 0.0,
         }
+    }
+
+    /// The same material with surface tension `sigma` (N/m).
+    pub fn with_surface_tension(mut self, sigma_n_per_m: f64) -> Self {
+        self.surface_tension_n_per_m = sigma_n_per_m;
+        self
     }
 
     /// The largest kinematic viscosity η/ρ the law can give (m²/s), for time-step limits.

@@ -12,6 +12,7 @@ use crate::terms::collision::Collision;
 use crate::terms::free_surface::FreeSurface;
 use crate::terms::gravity::Gravity;
 use crate::terms::pressure::{PressureSettings, PressureSolver};
+use crate::terms::surface_tension::SurfaceTension;
 use crate::terms::viscosity::{ExplicitViscosity, ImplicitViscosity, update_viscosity};
 use crate::terms::{Context, ExplicitTerm};
 use crate::vector::Vect;
@@ -166,11 +167,26 @@ pub struct Simulation<const D: usize> {
 }
 
 impl<const D: usize> Simulation<D> {
-    /// A simulation with gravity and the viscosity scheme of `config`.
+    /// A simulation with gravity, surface tension when a material has one, and the viscosity
+    /// scheme of `config`.
     pub fn new(config: Config<D>, particles: Particles<D>, materials: Vec<Material>) -> Self {
         let mut explicit: Vec<Box<dyn ExplicitTerm<D>>> = vec![Box::new(Gravity {
             acceleration_m_per_s2: config.gravity_m_per_s2,
         })];
+        if materials.iter().any(|m| m.surface_tension_n_per_m > 0.0) {
+            let sigma: Vec<f64> = materials
+                .iter()
+                .map(|m| m.surface_tension_n_per_m)
+                .collect();
+            let rho: Vec<f64> = materials.iter().map(|m| m.density_kg_per_m3).collect();
+            explicit.push(Box::new(SurfaceTension::new(
+                D,
+                config.kernel.spacing_m,
+                config.kernel.re_lap,
+                &sigma,
+                &rho,
+            )));
+        }
         let scheme = match config.viscosity {
             ViscosityScheme::Auto(solver) => {
                 let nu = materials

@@ -5,6 +5,7 @@ pub mod collision;
 pub mod free_surface;
 pub mod gravity;
 pub mod pressure;
+pub mod surface_tension;
 pub mod viscosity;
 
 use crate::domain::Domain;
