@@ -78,6 +78,9 @@ struct RawNumerics {
     ppe_tolerance: Option<Q>,
     ppe_max_iterations: Option<Spanned<u32>>,
     clamp_negative_pressure: Option<bool>,
+    pressure_gradient: Option<Spanned<String>>,
+    wall_pressure: Option<Spanned<String>>,
+    shifting: Option<Q>,
     collision: Option<bool>,
     collision_distance: Option<Q>,
     restitution: Option<Q>,
@@ -175,6 +178,12 @@ pub struct Numerics {
     pub ppe_tolerance: f64,
     pub ppe_max_iterations: usize,
     pub clamp_negative_pressure: bool,
+    /// `true`: the corrected gradient; `false`: Koshizuka's minimum-pressure gradient.
+    pub corrected_gradient: bool,
+    /// `true`: wall pressures extrapolated from the fluid; `false`: solved.
+    pub extrapolated_wall_pressure: bool,
+    /// Shifting coefficient A (0: off).
+    pub shifting: f64,
     pub collision: bool,
     pub collision_distance: f64,
     pub restitution: f64,
@@ -196,6 +205,9 @@ impl Default for Numerics {
             ppe_tolerance: 1e-6,
             ppe_max_iterations: 2000,
             clamp_negative_pressure: true,
+            corrected_gradient: false,
+            extrapolated_wall_pressure: false,
+            shifting: 0.0,
             collision: true,
             collision_distance: 0.5,
             restitution: 0.2,
@@ -482,6 +494,42 @@ impl Case {
             clamp_negative_pressure: n
                 .clamp_negative_pressure
                 .unwrap_or(d.clamp_negative_pressure),
+            corrected_gradient: match &n.pressure_gradient {
+                None => d.corrected_gradient,
+                Some(v) => match v.get_ref().as_str() {
+                    "minimum" => false,
+                    "corrected" => true,
+                    other => {
+                        return c.err(
+                            "numerics.pressure_gradient",
+                            v.span(),
+                            format!("\"{other}\" is not a pressure gradient (use \"minimum\" or \"corrected\")"),
+                        );
+                    }
+                },
+            },
+            extrapolated_wall_pressure: match &n.wall_pressure {
+                None => d.extrapolated_wall_pressure,
+                Some(v) => match v.get_ref().as_str() {
+                    "solved" => false,
+                    "extrapolated" => true,
+                    other => {
+                        return c.err(
+                            "numerics.wall_pressure",
+                            v.span(),
+                            format!("\"{other}\" is not a wall pressure (use \"solved\" or \"extrapolated\")"),
+                        );
+                    }
+                },
+            },
+            shifting: c.opt(
+                "numerics.shifting",
+                &n.shifting,
+                Dimension::Dimensionless,
+                d.shifting,
+                0.0,
+                0.1,
+            )?,
             collision: n.collision.unwrap_or(d.collision),
             collision_distance: c.opt(
                 "numerics.collision_distance",

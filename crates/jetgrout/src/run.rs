@@ -6,6 +6,8 @@ use crate::case::{Case, RegionKind, RegionShape};
 use mps::geometry::{self, GeometryError, Region, Role, Shape};
 use mps::io::{Frame, csv, vtu};
 use mps::terms::collision::Collision;
+use mps::terms::pressure::{PressureGradient, WallPressure};
+use mps::terms::shifting::Shifting;
 use mps::{Config, Domain, Kernel, Kind, Material, Simulation, Vect};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -130,6 +132,19 @@ pub fn build<const D: usize>(case: &Case) -> Result<Simulation<D>, RunError> {
     config.pressure.solver.relative_tolerance = n.ppe_tolerance;
     config.pressure.solver.max_iterations = n.ppe_max_iterations;
     config.pressure.clamp_negative = n.clamp_negative_pressure;
+    config.pressure.gradient = if n.corrected_gradient {
+        PressureGradient::Corrected
+    } else {
+        PressureGradient::MinimumPressure
+    };
+    config.pressure.wall_pressure = if n.extrapolated_wall_pressure {
+        WallPressure::Extrapolated
+    } else {
+        WallPressure::Solved
+    };
+    config.shifting = (n.shifting > 0.0).then_some(Shifting {
+        coefficient: n.shifting,
+    });
     config.collision = n.collision.then_some(Collision {
         distance_ratio: n.collision_distance,
         restitution: n.restitution,

@@ -108,13 +108,11 @@ fn check<const D: usize>(name: &str, settle_s: f64) {
 }
 
 #[test]
-#[ignore = "fails: a particle-scale shear instability grows from rest (kinetic energy reaches 0.1–1.7 J/m, layer pressure far from ρgh); see docs/validation.md"]
 fn hydrostatic_tank_2d() {
     check::<2>("hydrostatic", 1.5);
 }
 
 #[test]
-#[ignore = "fails: the same instability as in 2D (layer pressure off by 7.9%); see docs/validation.md"]
 fn hydrostatic_tank_3d() {
     check::<3>("hydrostatic-3d", 1.0);
 }

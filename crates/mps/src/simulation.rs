@@ -12,6 +12,7 @@ use crate::terms::collision::Collision;
 use crate::terms::free_surface::FreeSurface;
 use crate::terms::gravity::Gravity;
 use crate::terms::pressure::{PressureSettings, PressureSolver};
+use crate::terms::shifting::Shifting;
 use crate::terms::surface_tension::SurfaceTension;
 use crate::terms::viscosity::{ExplicitViscosity, ImplicitViscosity, update_viscosity};
 use crate::terms::{Context, ExplicitTerm};
@@ -30,6 +31,7 @@ fn context<'a, const D: usize>(
         materials,
         neighbours,
         dt,
+        gravity_m_per_s2: config.gravity_m_per_s2,
     }
 }
 
@@ -47,6 +49,8 @@ pub struct Config<const D: usize> {
     pub pressure: PressureSettings,
     /// `None` switches the collision treatment off.
     pub collision: Option<Collision>,
+    /// Particle shifting after each step; `None` switches it off.
+    pub shifting: Option<Shifting>,
     pub free_surface: FreeSurface,
     /// Verlet skin of the neighbour list, in units of l0.
     pub neighbour_skin_ratio: f64,
@@ -87,6 +91,7 @@ impl<const D: usize> Config<D> {
             min_time_step_s: 1e-9,
             pressure: PressureSettings::default(),
             collision: Some(Collision::default()),
+            shifting: None,
             free_surface: FreeSurface::default(),
             neighbour_skin_ratio: 0.3,
             reorder_every: 25,
@@ -341,6 +346,9 @@ impl<const D: usize> Simulation<D> {
         self.config.free_surface.detect(&ctx, &mut self.particles);
         let stats = self.pressure.solve(&ctx, &mut self.particles);
         self.pressure.correct(&ctx, &mut self.particles, &mut acc);
+        if let Some(shifting) = self.config.shifting {
+            shifting.apply(&ctx, &mut self.particles, &mut acc);
+        }
         self.buffer = acc;
 
         self.time_s += dt;

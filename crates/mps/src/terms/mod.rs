@@ -5,6 +5,7 @@ pub mod collision;
 pub mod free_surface;
 pub mod gravity;
 pub mod pressure;
+pub mod shifting;
 pub mod surface_tension;
 pub mod viscosity;
 
@@ -23,6 +24,8 @@ pub struct Context<'a, const D: usize> {
     pub neighbours: &'a Neighbours<D>,
     /// The time step (s).
     pub dt: f64,
+    /// The body acceleration acting on the fluid (gravity), m/s².
+    pub gravity_m_per_s2: Vect<D>,
 }
 
 impl<const D: usize> Context<'_, D> {

@@ -9,8 +9,20 @@
 //! and the weak-compressibility term α p/Δt² of Ikeda et al. (2001). The pair coefficient
 //! uses the interface density 2/(ρ_i + ρ_j) (Shakibaeinia & Jin 2012), which keeps the matrix
 //! symmetric; free-surface particles are Dirichlet (p = 0) and dummy particles are left out.
-//! The gradient is Koshizuka's minimum-pressure form:
-//! ⟨∇p⟩_i = (D/n0) Σ_j (p_j − p̂_i) r_ij/|r_ij|² w_ij, with p̂_i the least pressure around i.
+//! Two pressure gradients ([`PressureGradient`]):
+//! - Koshizuka's minimum-pressure form, ⟨∇p⟩_i = (D/n0) Σ_j (p_j − p̂_i) r_ij/|r_ij|² w_ij,
+//!   with p̂_i the least pressure around i. Its repulsion (p_i − p̂_i) Σ r w/r² makes a square
+//!   lattice under a pressure gradient shear-unstable (docs/validation.md, hydrostatic tank).
+//! - The corrected form, ⟨∇p⟩_i = C_i Σ_j (p_j − p_i) r_ij/|r_ij|² w_ij with
+//!   C_i = [Σ_j r_ij r_ijᵀ w_ij/|r_ij|²]⁻¹ (Randles & Libersky 1996; Khayyer & Gotoh 2011),
+//!   exact for linear fields on any arrangement. It has no repulsion, so it is used with
+//!   particle shifting ([`super::shifting`]).
+//!
+//! Two wall pressures ([`WallPressure`]): the PPE's own values at the wall particles, or the
+//! values extrapolated from the fluid after the solve (Adami, Hu & Adams 2012,
+//! J. Comput. Phys. 231, 7057–7075): p_w = Σ_f [p_f + ρ_f g·(x_w − x_f)] w_wf / Σ_f w_wf, for
+//! wall and dummy particles alike, negative values kept. With them the corrected gradient sees
+//! a linear hydrostatic field through the wall.
 
 use super::Context;
 use crate::neighbours::CHUNK;
@@ -18,11 +30,30 @@ use crate::operators::{divergence, for_each_within};
 use crate::particles::{Kind, Particles};
 use crate::solve::{Csr, Pcg, SolveStats, SolverSettings};
 use crate::vector::Vect;
+use nalgebra::SMatrix;
 use rayon::prelude::*;
+
+/// The pressure-gradient operator.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PressureGradient {
+    MinimumPressure,
+    Corrected,
+}
+
+/// Where the wall particles' pressures come from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum WallPressure {
+    /// The PPE's solution at the wall particles.
+    Solved,
+    /// Extrapolated from the fluid (Adami et al. 2012), dummies included.
+    Extrapolated,
+}
 
 /// Settings of the pressure solve.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PressureSettings {
+    pub gradient: PressureGradient,
+    pub wall_pressure: WallPressure,
     /// γ of the mixed source term (0: divergence only; 1: number density only).
     pub source_blend: f64,
     /// α, compressibility (1/Pa): regularises enclosed fluid, adds a small diagonal.
@@ -40,6 +71,8 @@ pub struct PressureSettings {
 impl Default for PressureSettings {
     fn default() -> Self {
         Self {
+            gradient: PressureGradient::MinimumPressure,
+            wall_pressure: WallPressure::Solved,
             source_blend: 0.01,
             compressibility_per_pa: 0.45e-9,
             solver: SolverSettings {
@@ -106,7 +139,42 @@ impl PressureSolver {
                     *pi = 0.0;
                 }
             });
+        if s.wall_pressure == WallPressure::Extrapolated {
+            self.extrapolate_walls(ctx, p);
+        }
         stats
+    }
+
+    /// Adami et al. (2012) wall pressures for every wall and dummy particle.
+    fn extrapolate_walls<const D: usize>(&mut self, ctx: &Context<D>, p: &mut Particles<D>) {
+        let g = ctx.gravity_m_per_s2;
+        let pp = &*p;
+        let walls: Vec<f64> = (0..pp.len())
+            .into_par_iter()
+            .with_min_len(CHUNK)
+            .map(|i| {
+                if pp.kind[i] == Kind::Fluid {
+                    return pp.pressure[i];
+                }
+                let (mut sum, mut weight) = (0.0, 0.0);
+                for_each_within(
+                    ctx.domain,
+                    ctx.neighbours,
+                    &pp.position,
+                    i,
+                    ctx.kernel.re_lap,
+                    |j, r, _, w| {
+                        if pp.kind[j] == Kind::Fluid {
+                            // r = x_f − x_w; the wall is at x_w = x_f − r.
+                            sum += w * (pp.pressure[j] - ctx.density(pp, j) * g.dot(&r));
+                            weight += w;
+                        }
+                    },
+                );
+                if weight > 0.0 { sum / weight } else { 0.0 }
+            })
+            .collect();
+        p.pressure = walls;
     }
 
     fn number_unknowns<const D: usize>(&mut self, p: &Particles<D>) {
@@ -179,6 +247,7 @@ impl PressureSolver {
         dv.clear();
         dv.resize(p.len(), Vect::<D>::zeros());
         let pp = &*p;
+        let settings = self.settings;
         dv.par_iter_mut()
             .enumerate()
             .with_min_len(CHUNK)
@@ -186,20 +255,27 @@ impl PressureSolver {
                 if pp.kind[i] != Kind::Fluid {
                     return;
                 }
-                let mut pmin = pp.pressure[i];
-                for_each_within(
-                    ctx.domain,
-                    ctx.neighbours,
-                    &pp.position,
-                    i,
-                    re,
-                    |j, _, _, _| {
-                        if pp.kind[j] != Kind::Dummy {
-                            pmin = pmin.min(pp.pressure[j]);
-                        }
-                    },
-                );
+                let corrected = settings.gradient == PressureGradient::Corrected;
+                // Dummy layers complete the number density only (with them in the corrected
+                // gradient the hydrostatic tank blows up within 0.01 s).
+                let counts = |j: usize| pp.kind[j] != Kind::Dummy;
+                let mut base = pp.pressure[i];
+                if !corrected {
+                    for_each_within(
+                        ctx.domain,
+                        ctx.neighbours,
+                        &pp.position,
+                        i,
+                        re,
+                        |j, _, _, _| {
+                            if counts(j) {
+                                base = base.min(pp.pressure[j]);
+                            }
+                        },
+                    );
+                }
                 let mut g = Vect::<D>::zeros();
+                let mut m = SMatrix::<f64, D, D>::zeros();
                 for_each_within(
                     ctx.domain,
                     ctx.neighbours,
@@ -207,14 +283,27 @@ impl PressureSolver {
                     i,
                     re,
                     |j, r, r2, w| {
-                        if pp.kind[j] != Kind::Dummy {
+                        if counts(j) {
                             g += r
-                                * ((pp.pressure[j] - pmin) / r2 * w
+                                * ((pp.pressure[j] - base) / r2 * w
                                     / ctx.interface_density(pp, i, j));
+                            if corrected {
+                                m += r * r.transpose() * (w / r2);
+                            }
                         }
                     },
                 );
-                *a = -g * (coef * ctx.dt);
+                if corrected {
+                    // A degenerate support (a lone particle) falls back to the plain sum.
+                    if let Some(c) = m.try_inverse() {
+                        g = c * g;
+                    } else {
+                        g *= coef;
+                    }
+                } else {
+                    g *= coef;
+                }
+                *a = -g * ctx.dt;
             });
         p.kick(dv, ctx.dt);
     }
