@@ -242,7 +242,7 @@ impl PressureSolver {
             }));
     }
 
-    /// Corrects fluid velocities and positions with the minimum-pressure gradient:
+    /// Corrects fluid velocities and positions with the chosen pressure gradient:
     /// u += −Δt ∇p/ρ, x += −Δt² ∇p/ρ (`dv` is a work buffer).
     pub fn correct<const D: usize>(
         &self,
@@ -255,7 +255,27 @@ impl PressureSolver {
         dv.clear();
         dv.resize(p.len(), Vect::<D>::zeros());
         let pp = &*p;
-        let settings = self.settings;
+        let corrected = self.settings.gradient == PressureGradient::Corrected;
+        // Dummy layers complete the number density only (with them in the corrected gradient
+        // the hydrostatic tank blows up within 0.01 s).
+        let counts = |j: usize| pp.kind[j] != Kind::Dummy;
+        // p̂_i: the least pressure of i and its neighbours.
+        let min_around = |i: usize| {
+            let mut least = pp.pressure[i];
+            for_each_within(
+                ctx.domain,
+                ctx.neighbours,
+                &pp.position,
+                i,
+                re,
+                |j, _, _, _| {
+                    if counts(j) {
+                        least = least.min(pp.pressure[j]);
+                    }
+                },
+            );
+            least
+        };
         dv.par_iter_mut()
             .enumerate()
             .with_min_len(CHUNK)
@@ -263,31 +283,16 @@ impl PressureSolver {
                 if pp.kind[i] != Kind::Fluid {
                     return;
                 }
-                let corrected = settings.gradient == PressureGradient::Corrected
-                    && !(std::env::var("JG_HYB").is_ok()
-                        && pp.number_density[i]
-                            < std::env::var("JG_HYB").unwrap().parse::<f64>().unwrap()
-                                * ctx.kernel.n0);
-                // Dummy layers complete the number density only (with them in the corrected
-                // gradient the hydrostatic tank blows up within 0.01 s).
-                let counts = |j: usize| pp.kind[j] != Kind::Dummy;
-                let mut base = pp.pressure[i];
-                if !corrected {
-                    for_each_within(
-                        ctx.domain,
-                        ctx.neighbours,
-                        &pp.position,
-                        i,
-                        re,
-                        |j, _, _, _| {
-                            if counts(j) {
-                                base = base.min(pp.pressure[j]);
-                            }
-                        },
-                    );
-                }
+                let base = if corrected {
+                    pp.pressure[i]
+                } else {
+                    min_around(i)
+                };
+                // g = Σ (p_j − base) r w/(r² ρ_ij); with the corrected gradient also the
+                // moment matrix m and the repulsion direction Σ r w/(r² ρ_ij).
                 let mut g = Vect::<D>::zeros();
                 let mut m = SMatrix::<f64, D, D>::zeros();
+                let mut spread = Vect::<D>::zeros();
                 for_each_within(
                     ctx.domain,
                     ctx.neighbours,
@@ -296,58 +301,31 @@ impl PressureSolver {
                     re,
                     |j, r, r2, w| {
                         if counts(j) {
-                            g += r
-                                * ((pp.pressure[j] - base) / r2 * w
-                                    / ctx.interface_density(pp, i, j));
+                            let rho = ctx.interface_density(pp, i, j);
+                            g += r * ((pp.pressure[j] - base) / r2 * w / rho);
                             if corrected {
                                 m += r * r.transpose() * (w / r2);
+                                spread += r * (w / r2 / rho);
                             }
                         }
                     },
                 );
-                if corrected {
-                    // A degenerate support (a lone particle) falls back to the plain sum.
-                    if let Some(c) = m.try_inverse() {
-                        g = c * g;
-                    } else {
-                        g *= coef;
-                    }
-                } else {
+                if !corrected {
                     g *= coef;
-                }
-                if corrected && pp.number_density[i] > COMPRESSION_REPULSION_ONSET * ctx.kernel.n0 {
-                    // Where particles crowd (impacts, splashes landing) the corrected gradient
-                    // alone lets them pair up; half the minimum-pressure repulsion is added
-                    // there. At rest n stays below the onset, so hydrostatics are untouched.
-                    let mut pmin = pp.pressure[i];
-                    for_each_within(
-                        ctx.domain,
-                        ctx.neighbours,
-                        &pp.position,
-                        i,
-                        re,
-                        |j, _, _, _| {
-                            if counts(j) {
-                                pmin = pmin.min(pp.pressure[j]);
-                            }
-                        },
-                    );
-                    let mut push = Vect::<D>::zeros();
-                    for_each_within(
-                        ctx.domain,
-                        ctx.neighbours,
-                        &pp.position,
-                        i,
-                        re,
-                        |j, r, r2, w| {
-                            if counts(j) {
-                                push += r
-                                    * ((pp.pressure[i] - pmin) / r2 * w
-                                        / ctx.interface_density(pp, i, j));
-                            }
-                        },
-                    );
-                    g += push * (COMPRESSION_REPULSION * coef);
+                } else {
+                    // A degenerate support (a lone particle) falls back to the plain sum.
+                    g = match m.try_inverse() {
+                        Some(c) => c * g,
+                        None => g * coef,
+                    };
+                    if pp.number_density[i] > COMPRESSION_REPULSION_ONSET * ctx.kernel.n0 {
+                        // Where particles crowd (impacts, splashes landing) the corrected
+                        // gradient alone lets them pair up; half the minimum-pressure
+                        // repulsion is added there. At rest n stays below the onset, so
+                        // hydrostatics are untouched.
+                        g += spread
+                            * ((pp.pressure[i] - min_around(i)) * COMPRESSION_REPULSION * coef);
+                    }
                 }
                 *a = -g * ctx.dt;
             });
