@@ -7,10 +7,9 @@
 
 mod common;
 
-use common::{case, run_to, save, save_csv};
-use jetgrout::plots::{Plot, Series, Style};
+use common::{case, channel_layers, run_to, save_against_reference, save_csv};
 use jetgrout::run::build;
-use mps::{Kind, Rheology};
+use mps::Rheology;
 
 #[test]
 fn bingham_poiseuille_profile_and_plug_match_the_analytical_solution() {
@@ -42,25 +41,13 @@ fn bingham_poiseuille_profile_and_plug_match_the_analytical_solution() {
         rho * g * (h * h - s * s) / (2.0 * eta) - tau * (h - s) / eta
     };
     let plug_velocity = exact(h);
+    let layers = (2.0 * h / c.spacing_m).round() as usize;
     let p = &sim.particles;
-    let l0 = c.spacing_m;
-    let layers = (2.0 * h / l0).round() as usize;
-    let mut sums = vec![(0.0, 0.0, 0usize); layers];
-    for i in (0..p.len()).filter(|&i| p.kind[i] == Kind::Fluid) {
-        let k = ((p.position[i][1] / l0).floor().max(0.0) as usize).min(layers - 1);
-        sums[k].0 += p.velocity[i][0];
-        sums[k].1 += p.shear_rate_per_s[i];
-        sums[k].2 += 1;
-    }
-    let rows: Vec<Vec<f64>> = sums
-        .iter()
-        .enumerate()
-        .filter(|(_, s)| s.2 > 0)
-        .map(|(k, s)| {
-            let y = (k as f64 + 0.5) * l0;
-            vec![y, s.0 / s.2 as f64, exact(y), s.1 / s.2 as f64]
-        })
-        .collect();
+    let rows: Vec<Vec<f64>> =
+        channel_layers(&sim, layers, |i| [p.velocity[i][0], p.shear_rate_per_s[i]])
+            .into_iter()
+            .map(|(y, [u, rate])| vec![y, u, exact(y), rate])
+            .collect();
     let worst = rows
         .iter()
         .map(|r| (r[1] - r[2]).abs() / plug_velocity)
@@ -102,32 +89,18 @@ fn bingham_poiseuille_profile_and_plug_match_the_analytical_solution() {
         "y_m,u_mps_m_per_s,u_exact_m_per_s,shear_rate_mps_per_s",
         &rows,
     );
-    save(
-        &Plot {
-            title: "Bingham plane Poiseuille flow (Cy = 1e-4), steady profile".into(),
-            x_label: "y (m)".into(),
-            y_label: "u (m/s)".into(),
-            series: vec![
-                Series {
-                    label: "MPS, layer mean".into(),
-                    points: rows.iter().map(|r| (r[0], r[1])).collect(),
-                    style: Style::Markers,
-                },
-                Series {
-                    label: "Bingham, exact (plug |y − H/2| < τy/ρg)".into(),
-                    points: (0..=100)
-                        .map(|k| {
-                            let y = 2.0 * h * k as f64 / 100.0;
-                            (y, exact(y))
-                        })
-                        .collect(),
-                    style: Style::Line,
-                },
-            ],
-            x_range: None,
-            y_range: None,
-        },
+    save_against_reference(
         "bingham-poiseuille-profile.png",
+        "Bingham plane Poiseuille flow (Cy = 1e-4), steady profile".into(),
+        ("y (m)", "u (m/s)"),
+        rows.iter().map(|r| (r[0], r[1])).collect(),
+        "Bingham, exact (plug |y − H/2| < τy/ρg)",
+        (0..=100)
+            .map(|k| {
+                let y = 2.0 * h * k as f64 / 100.0;
+                (y, exact(y))
+            })
+            .collect(),
     );
     assert!(
         worst < 0.05,

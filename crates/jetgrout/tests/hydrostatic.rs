@@ -4,8 +4,7 @@
 
 mod common;
 
-use common::{case, run_to, save, save_csv};
-use jetgrout::plots::{Plot, Series, Style};
+use common::{case, run_to, save_against_reference, save_csv};
 use jetgrout::run::build;
 use mps::Kind;
 
@@ -72,27 +71,13 @@ fn check<const D: usize>(name: &str, settle_s: f64) {
         "depth_m,pressure_pa,rho_g_h_pa",
         &rows,
     );
-    save(
-        &Plot {
-            title: format!("{name}: pressure against depth after {settle_s} s"),
-            x_label: "depth below free-surface layer (m)".into(),
-            y_label: "pressure (Pa)".into(),
-            series: vec![
-                Series {
-                    label: "MPS, layer mean".into(),
-                    points: rows.iter().map(|r| (r[0], r[1])).collect(),
-                    style: Style::Markers,
-                },
-                Series {
-                    label: "ρgh".into(),
-                    points: rows.iter().map(|r| (r[0], r[2])).collect(),
-                    style: Style::Line,
-                },
-            ],
-            x_range: None,
-            y_range: None,
-        },
+    save_against_reference(
         &format!("{name}-pressure.png"),
+        format!("{name}: pressure against depth after {settle_s} s"),
+        ("depth below free-surface layer (m)", "pressure (Pa)"),
+        rows.iter().map(|r| (r[0], r[1])).collect(),
+        "ρgh",
+        rows.iter().map(|r| (r[0], r[2])).collect(),
     );
     assert!(
         worst < 0.05,

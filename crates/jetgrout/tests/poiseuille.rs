@@ -3,10 +3,8 @@
 
 mod common;
 
-use common::{case, run_to, save, save_csv};
-use jetgrout::plots::{Plot, Series, Style};
+use common::{case, channel_layers, run_to, save_against_reference, save_csv};
 use jetgrout::run::build;
-use mps::Kind;
 
 #[test]
 fn poiseuille_profile_matches_parabola() {
@@ -17,23 +15,11 @@ fn poiseuille_profile_matches_parabola() {
     let nu = c.materials[0].rheology.rigid_viscosity_pa_s() / c.materials[0].density_kg_per_m3;
     let exact = |y: f64| g * y * (h - y) / (2.0 * nu);
     let peak = exact(0.5 * h);
+    let layers = (h / c.spacing_m).round() as usize;
     let p = &sim.particles;
-    let l0 = c.spacing_m;
-    let layers = (h / l0).round() as usize;
-    let mut sums = vec![(0.0, 0usize); layers];
-    for i in (0..p.len()).filter(|&i| p.kind[i] == Kind::Fluid) {
-        let k = ((p.position[i][1] / l0).floor().max(0.0) as usize).min(layers - 1);
-        sums[k].0 += p.velocity[i][0];
-        sums[k].1 += 1;
-    }
-    let rows: Vec<Vec<f64>> = sums
-        .iter()
-        .enumerate()
-        .filter(|(_, s)| s.1 > 0)
-        .map(|(k, s)| {
-            let y = (k as f64 + 0.5) * l0;
-            vec![y, s.0 / s.1 as f64, exact(y)]
-        })
+    let rows: Vec<Vec<f64>> = channel_layers(&sim, layers, |i| [p.velocity[i][0]])
+        .into_iter()
+        .map(|(y, [u])| vec![y, u, exact(y)])
         .collect();
     let worst = rows
         .iter()
@@ -48,32 +34,18 @@ fn poiseuille_profile_matches_parabola() {
         "y_m,u_mps_m_per_s,u_exact_m_per_s",
         &rows,
     );
-    save(
-        &Plot {
-            title: "Plane Poiseuille flow, steady profile".into(),
-            x_label: "y (m)".into(),
-            y_label: "u (m/s)".into(),
-            series: vec![
-                Series {
-                    label: "MPS, layer mean".into(),
-                    points: rows.iter().map(|r| (r[0], r[1])).collect(),
-                    style: Style::Markers,
-                },
-                Series {
-                    label: "g y (H − y) / (2ν)".into(),
-                    points: (0..=50)
-                        .map(|k| {
-                            let y = h * k as f64 / 50.0;
-                            (y, exact(y))
-                        })
-                        .collect(),
-                    style: Style::Line,
-                },
-            ],
-            x_range: None,
-            y_range: None,
-        },
+    save_against_reference(
         "poiseuille-profile.png",
+        "Plane Poiseuille flow, steady profile".into(),
+        ("y (m)", "u (m/s)"),
+        rows.iter().map(|r| (r[0], r[1])).collect(),
+        "g y (H − y) / (2ν)",
+        (0..=50)
+            .map(|k| {
+                let y = h * k as f64 / 50.0;
+                (y, exact(y))
+            })
+            .collect(),
     );
     assert!(worst < 0.05, "profile off by {:.2}% of peak", 100.0 * worst);
 }

@@ -4,7 +4,7 @@
 
 use jetgrout::case::Case;
 use jetgrout::cases;
-use jetgrout::plots::{Plot, write_png};
+use jetgrout::plots::{Plot, Series, Style, write_png};
 use mps::Simulation;
 use std::path::PathBuf;
 
@@ -40,6 +40,64 @@ pub fn figure_dir() -> PathBuf {
 pub fn save(plot: &Plot, file: &str) {
     let path = figure_dir().join(file);
     write_png(plot, &path).unwrap_or_else(|e| panic!("{e}"));
+}
+
+/// Fluid layers of a channel whose walls are at y = 0 and y = `layers` l0: for each layer
+/// with particles, its centre y and the means of `values` over its particles.
+pub fn channel_layers<const K: usize>(
+    sim: &Simulation<2>,
+    layers: usize,
+    values: impl Fn(usize) -> [f64; K],
+) -> Vec<(f64, [f64; K])> {
+    let p = &sim.particles;
+    let l0 = sim.config.kernel.spacing_m;
+    let mut sums = vec![([0.0; K], 0usize); layers];
+    for i in (0..p.len()).filter(|&i| p.kind[i] == mps::Kind::Fluid) {
+        let k = ((p.position[i][1] / l0).floor().max(0.0) as usize).min(layers - 1);
+        for (s, v) in sums[k].0.iter_mut().zip(values(i)) {
+            *s += v;
+        }
+        sums[k].1 += 1;
+    }
+    sums.iter()
+        .enumerate()
+        .filter(|(_, s)| s.1 > 0)
+        .map(|(k, (s, n))| ((k as f64 + 0.5) * l0, s.map(|v| v / *n as f64)))
+        .collect()
+}
+
+/// Saves the usual validation figure: layer means of the simulation as markers against a
+/// reference curve.
+pub fn save_against_reference(
+    file: &str,
+    title: String,
+    axes: (&str, &str),
+    measured: Vec<(f64, f64)>,
+    reference_label: &str,
+    reference: Vec<(f64, f64)>,
+) {
+    save(
+        &Plot {
+            title,
+            x_label: axes.0.into(),
+            y_label: axes.1.into(),
+            series: vec![
+                Series {
+                    label: "MPS, layer mean".into(),
+                    points: measured,
+                    style: Style::Markers,
+                },
+                Series {
+                    label: reference_label.into(),
+                    points: reference,
+                    style: Style::Line,
+                },
+            ],
+            x_range: None,
+            y_range: None,
+        },
+        file,
+    );
 }
 
 /// Writes rows of numbers as CSV beside the figures.
