@@ -293,6 +293,30 @@ impl Checker<'_> {
         }
     }
 
+    /// A setting spelled as one of two words: `false` for `words.0`, `true` for `words.1`.
+    fn either(
+        &self,
+        key: &str,
+        value: &Option<Spanned<String>>,
+        words: (&str, &str),
+        default: bool,
+        what: &str,
+    ) -> Result<bool, CaseError> {
+        let Some(v) = value else { return Ok(default) };
+        match v.get_ref().as_str() {
+            w if w == words.0 => Ok(false),
+            w if w == words.1 => Ok(true),
+            other => self.err(
+                key,
+                v.span(),
+                format!(
+                    "\"{other}\" is not {what} (use \"{}\" or \"{}\")",
+                    words.0, words.1
+                ),
+            ),
+        }
+    }
+
     fn opt(
         &self,
         key: &str,
@@ -494,34 +518,20 @@ impl Case {
             clamp_negative_pressure: n
                 .clamp_negative_pressure
                 .unwrap_or(d.clamp_negative_pressure),
-            corrected_gradient: match &n.pressure_gradient {
-                None => d.corrected_gradient,
-                Some(v) => match v.get_ref().as_str() {
-                    "minimum" => false,
-                    "corrected" => true,
-                    other => {
-                        return c.err(
-                            "numerics.pressure_gradient",
-                            v.span(),
-                            format!("\"{other}\" is not a pressure gradient (use \"minimum\" or \"corrected\")"),
-                        );
-                    }
-                },
-            },
-            extrapolated_wall_pressure: match &n.wall_pressure {
-                None => d.extrapolated_wall_pressure,
-                Some(v) => match v.get_ref().as_str() {
-                    "solved" => false,
-                    "extrapolated" => true,
-                    other => {
-                        return c.err(
-                            "numerics.wall_pressure",
-                            v.span(),
-                            format!("\"{other}\" is not a wall pressure (use \"solved\" or \"extrapolated\")"),
-                        );
-                    }
-                },
-            },
+            corrected_gradient: c.either(
+                "numerics.pressure_gradient",
+                &n.pressure_gradient,
+                ("minimum", "corrected"),
+                d.corrected_gradient,
+                "a pressure gradient",
+            )?,
+            extrapolated_wall_pressure: c.either(
+                "numerics.wall_pressure",
+                &n.wall_pressure,
+                ("solved", "extrapolated"),
+                d.extrapolated_wall_pressure,
+                "a wall pressure",
+            )?,
             shifting: c.opt(
                 "numerics.shifting",
                 &n.shifting,
@@ -1018,6 +1028,17 @@ max = ["250 mm", "0.5 m"]
     fn bad_input_names_key_and_line() {
         let e = error_of(&GOOD.replace("end_time = 0.1", "end_time = 0.1\nspeling = 3"));
         assert!(e.contains("speling"), "{e}");
+        let e = error_of(&GOOD.replace(
+            "[domain]",
+            "[numerics]\nwall_pressure = \"mirrored\"\n[domain]",
+        ));
+        assert!(
+            e.contains("numerics.wall_pressure")
+                && e.contains(
+                    "\"mirrored\" is not a wall pressure (use \"solved\" or \"extrapolated\")"
+                ),
+            "{e}"
+        );
         let e = error_of(&GOOD.replace("\"10 mm\"", "-0.01"));
         assert!(
             e.contains("case.toml:3: `spacing`: must be positive"),
