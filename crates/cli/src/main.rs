@@ -2,6 +2,7 @@
 //! error is one message on stderr and exit code 2.
 
 mod bench;
+mod soil;
 
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -70,6 +71,34 @@ enum Command {
         /// One JSON object on stdout instead of a table.
         #[arg(long)]
         json: bool,
+    },
+    /// Virtual unconfined compression test (JIS A 1216): stress–strain curve and qu.
+    Uct {
+        #[command(flatten)]
+        soil: soil::SoilArgs,
+        #[command(flatten)]
+        args: soil::UctArgs,
+    },
+    /// Reverse fitting: the yield value (ηp following Eq. 8) whose virtual UCT gives qu.
+    Fit {
+        /// The target unconfined compressive strength, e.g. "60 kPa".
+        #[arg(long)]
+        qu: String,
+        #[command(flatten)]
+        args: soil::UctArgs,
+    },
+    /// Sensitivity sweep over one parameter, the others fixed (like the paper's Table 3).
+    Sweep {
+        #[command(flatten)]
+        soil: soil::SoilArgs,
+        /// yield-parameter, critical-shear-rate or plastic-viscosity.
+        #[arg(long)]
+        parameter: String,
+        /// Comma-separated values, e.g. "4.2e-4,4.4e-4,3.8e-4".
+        #[arg(long)]
+        values: String,
+        #[command(flatten)]
+        args: soil::UctArgs,
     },
     /// Measure particle-steps per second and PPE iterations on the dam-break cases.
     Bench {
@@ -146,6 +175,14 @@ fn execute(command: Command) -> Result<(), String> {
             Ok(())
         }
         Command::Bench { quick } => bench::run(quick),
+        Command::Uct { soil, args } => soil::run_uct(&soil, &args),
+        Command::Fit { qu, args } => soil::run_fit(&qu, &args),
+        Command::Sweep {
+            soil,
+            parameter,
+            values,
+            args,
+        } => soil::run_sweep(&soil, &parameter, &values, &args),
         Command::Params {
             qu,
             yield_parameter,
@@ -165,7 +202,7 @@ fn quantity(flag: &str, text: &str, dim: Dimension) -> Result<f64, String> {
 }
 
 fn params(qu: &str, yield_parameter: f64, rate: Option<&str>, json: bool) -> Result<(), String> {
-    let qu_pa = quantity("qu", qu, Dimension::Pressure)?;
+    let qu_pa = soil::qu_pa(qu)?;
     let rate = match rate {
         Some(r) => quantity("critical-shear-rate", r, Dimension::Rate)?,
         None => guideline::CRITICAL_SHEAR_RATE_PER_S,

@@ -46,9 +46,29 @@ fn params_accepts_a_critical_shear_rate_with_units() {
 #[test]
 fn bad_values_give_one_message_and_exit_code_2() {
     for (args, expected) in [
+        (vec!["params", "--qu=-3kPa"], "--qu must be positive"),
+        (vec!["uct", "--qu", "200MPa"], "above 100 MPa"),
         (
-            vec!["params", "--qu=-3kPa"],
-            "unconfined compressive strength must be",
+            vec!["uct", "--qu", "60kPa", "--spacing", "20mm"],
+            "too small",
+        ),
+        (
+            vec!["uct", "--qu", "60kPa", "--invariant", "mohr"],
+            "--invariant: \"mohr\"",
+        ),
+        (vec!["uct", "--yield-value", "30kPa"], "give either --qu"),
+        (vec!["fit", "--qu", "0"], "--qu must be positive"),
+        (
+            vec![
+                "sweep",
+                "--qu",
+                "60kPa",
+                "--parameter",
+                "colour",
+                "--values",
+                "1",
+            ],
+            "--parameter: \"colour\"",
         ),
         (
             vec!["params", "--qu", "60kPa", "--critical-shear-rate", "3mm"],

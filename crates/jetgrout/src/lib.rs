@@ -3,8 +3,10 @@
 
 pub mod case;
 pub mod cases;
+pub mod fit;
 pub mod guideline;
 pub mod library;
 pub mod plots;
 pub mod run;
+pub mod uct;
 pub mod units;

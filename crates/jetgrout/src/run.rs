@@ -96,6 +96,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Simulation<D>, RunError> {
                 Role::Wall
             },
             material: r.material as u16,
+            body: mps::NO_BODY,
         })
         .collect();
     let estimate = geometry::estimate_count(&domain, case.spacing_m, kernel.re_max(), &regions);

@@ -82,11 +82,15 @@ impl<const D: usize> Shape<D> {
                 radius,
                 height,
             } => {
+                // The end discs reach r √(1 − e_a²) along axis a (e the unit axis).
                 let top = base + axis * *height;
                 let mut lo = base.inf(&top);
                 let mut hi = base.sup(&top);
-                lo.add_scalar_mut(-radius);
-                hi.add_scalar_mut(*radius);
+                for a in 0..D {
+                    let reach = radius * (1.0 - axis[a] * axis[a]).max(0.0).sqrt();
+                    lo[a] -= reach;
+                    hi[a] += reach;
+                }
                 (lo, hi)
             }
             Shape::Tank {
@@ -138,6 +142,8 @@ pub struct Region<const D: usize> {
     pub shape: Shape<D>,
     pub role: Role,
     pub material: u16,
+    /// For a wall: the moving body its particles belong to ([`crate::NO_BODY`]: fixed).
+    pub body: u16,
 }
 
 #[derive(Debug, thiserror::Error, PartialEq)]
@@ -194,15 +200,13 @@ pub fn fill<const D: usize>(
                 .find(|(off, _)| open(&(p + off * spacing)))
                 .map(|(_, d)| *d);
             // The wall surface lies midway between the last open and the first solid point.
-            match nearest_open {
-                Some(d) if d <= (D as f64).sqrt() + 1e-9 => {
-                    particles.push_wall(Kind::Wall, region.material, *p, (d - 0.5) * spacing)
-                }
-                Some(d) => {
-                    particles.push_wall(Kind::Dummy, region.material, *p, (d - 0.5) * spacing)
-                }
-                None => {}
-            }
+            let kind = match nearest_open {
+                Some(d) if d <= (D as f64).sqrt() + 1e-9 => (Kind::Wall, d),
+                Some(d) => (Kind::Dummy, d),
+                None => return,
+            };
+            particles.push_wall(kind.0, region.material, *p, (kind.1 - 0.5) * spacing);
+            *particles.body.last_mut().expect("just pushed") = region.body;
         });
     }
     let fluids: Vec<&Region<D>> = regions.iter().filter(|r| r.role == Role::Fluid).collect();
@@ -293,6 +297,7 @@ fn for_each_lattice_point<const D: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::bodies::NO_BODY;
 
     fn v(x: f64, y: f64) -> Vect<2> {
         Vect::<2>::new(x, y)
@@ -312,6 +317,7 @@ mod tests {
                 },
                 role: Role::Wall,
                 material: 1,
+                body: NO_BODY,
             },
             Region {
                 shape: Shape::Box {
@@ -320,6 +326,7 @@ mod tests {
                 },
                 role: Role::Fluid,
                 material: 0,
+                body: NO_BODY,
             },
         ];
         let p = fill(&domain, l0, 3.1 * l0, &regions).unwrap();
@@ -340,6 +347,7 @@ mod tests {
             },
             role: Role::Fluid,
             material: 0,
+            body: NO_BODY,
         }];
         assert_eq!(
             fill(&domain, 0.1, 0.21, &regions).unwrap_err(),

@@ -13,6 +13,7 @@
 //!
 //! Conventions: SI units throughout; the last axis is vertical (y in 2D, z in 3D).
 
+pub mod bodies;
 pub mod domain;
 pub mod geometry;
 pub mod io;
@@ -27,6 +28,7 @@ pub mod solve;
 pub mod terms;
 pub mod vector;
 
+pub use bodies::{Body, NO_BODY};
 pub use domain::Domain;
 pub use kernel::Kernel;
 pub use material::Material;

@@ -1,5 +1,6 @@
 //! Particle storage as a structure of arrays, suited to parallel gather loops.
 
+use crate::bodies::NO_BODY;
 use crate::vector::Vect;
 
 /// What a particle is to the solver.
@@ -33,6 +34,8 @@ pub struct Particles<const D: usize> {
     pub viscosity_pa_s: Vec<f64>,
     /// Shear rate γ̇ (1/s) of the last rheology update.
     pub shear_rate_per_s: Vec<f64>,
+    /// The moving body a wall or dummy particle belongs to ([`NO_BODY`] for none).
+    pub body: Vec<u16>,
 }
 
 impl<const D: usize> Particles<D> {
@@ -57,6 +60,7 @@ impl<const D: usize> Particles<D> {
         self.wall_distance_m.push(0.0);
         self.viscosity_pa_s.push(0.0);
         self.shear_rate_per_s.push(0.0);
+        self.body.push(NO_BODY);
     }
 
     /// Appends a wall or dummy particle `wall_distance_m` behind the wall surface.
@@ -107,6 +111,7 @@ impl<const D: usize> Particles<D> {
         apply(&mut self.wall_distance_m, order);
         apply(&mut self.viscosity_pa_s, order);
         apply(&mut self.shear_rate_per_s, order);
+        apply(&mut self.body, order);
     }
 }
 

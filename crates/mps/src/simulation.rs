@@ -1,5 +1,6 @@
 //! The simulation: state, configuration and the semi-implicit time step.
 
+use crate::bodies::{Body, Loads, NO_BODY};
 use crate::domain::Domain;
 use crate::kernel::Kernel;
 use crate::material::Material;
@@ -14,7 +15,7 @@ use crate::terms::gravity::Gravity;
 use crate::terms::pressure::{PressureSettings, PressureSolver};
 use crate::terms::shifting::Shifting;
 use crate::terms::surface_tension::SurfaceTension;
-use crate::terms::viscosity::{ExplicitViscosity, ImplicitViscosity, update_viscosity};
+use crate::terms::viscosity::{ExplicitViscosity, ImplicitViscosity, body_loads, update_viscosity};
 use crate::terms::{Context, ExplicitTerm};
 use crate::vector::Vect;
 use rayon::prelude::*;
@@ -160,6 +161,9 @@ pub struct Simulation<const D: usize> {
     pub config: Config<D>,
     pub particles: Particles<D>,
     pub materials: Vec<Material>,
+    /// Moving bodies, indexed by [`Particles::body`]; the caller sets their motion between
+    /// steps and reads their loads after each.
+    pub bodies: Vec<Body<D>>,
     explicit: Vec<Box<dyn ExplicitTerm<D>>>,
     implicit_viscosity: Option<ImplicitViscosity>,
     pressure: PressureSolver,
@@ -169,6 +173,7 @@ pub struct Simulation<const D: usize> {
     removed: usize,
     max_speed: f64,
     buffer: Vec<Vect<D>>,
+    loads: Loads<D>,
 }
 
 impl<const D: usize> Simulation<D> {
@@ -223,6 +228,7 @@ impl<const D: usize> Simulation<D> {
             config,
             particles,
             materials,
+            bodies: Vec::new(),
             explicit,
             implicit_viscosity,
             pressure,
@@ -232,7 +238,13 @@ impl<const D: usize> Simulation<D> {
             removed: 0,
             max_speed: 0.0,
             buffer: Vec::new(),
+            loads: Loads::default(),
         }
+    }
+
+    /// Gives the walls whose particles carry a [`Particles::body`] index their bodies.
+    pub fn set_bodies(&mut self, bodies: Vec<Body<D>>) {
+        self.bodies = bodies;
     }
 
     /// Replaces the explicit terms (the defaults are gravity, and viscosity when explicit).
@@ -306,11 +318,13 @@ impl<const D: usize> Simulation<D> {
         let mut acc = std::mem::take(&mut self.buffer);
         acc.clear();
         acc.resize(self.particles.len(), Vect::<D>::zeros());
+        self.set_body_velocities();
         let ctx = context(&self.config, &self.materials, &self.neighbours, dt);
         update_viscosity(&ctx, &mut self.particles, self.config.shear_rate_invariant);
         for term in &self.explicit {
             term.accelerate(&ctx, &self.particles, &mut acc);
         }
+        self.pressure.predict(&ctx, &self.particles, &mut acc);
         let p = &mut self.particles;
         p.velocity
             .par_iter_mut()
@@ -324,13 +338,24 @@ impl<const D: usize> Simulation<D> {
             .implicit_viscosity
             .as_mut()
             .and_then(|v| v.solve(&ctx, p));
+        let nb = self.bodies.len();
+        if nb > 0 {
+            self.loads.reset(p.len(), nb);
+            body_loads(&ctx, p, &mut self.loads);
+            for (b, body) in self.bodies.iter_mut().enumerate() {
+                body.viscous_force_n = self.loads.total(b);
+            }
+        }
+        let bodies = &self.bodies;
         p.velocity
             .par_iter()
             .zip(p.position.par_iter_mut())
-            .zip(p.kind.par_iter())
-            .for_each(|((u, x), k)| {
+            .zip(p.kind.par_iter().zip(p.body.par_iter()))
+            .for_each(|((u, x), (k, b))| {
                 if *k == Kind::Fluid {
                     *x += *u * dt;
+                } else if *b != NO_BODY {
+                    *x = bodies[*b as usize].displace(x, dt);
                 }
             });
 
@@ -345,6 +370,13 @@ impl<const D: usize> Simulation<D> {
         let ctx = context(&self.config, &self.materials, &self.neighbours, dt);
         self.config.free_surface.detect(&ctx, &mut self.particles);
         let stats = self.pressure.solve(&ctx, &mut self.particles);
+        if nb > 0 {
+            self.loads.reset(self.particles.len(), nb);
+            PressureSolver::body_loads(&ctx, &self.particles, &mut self.loads);
+            for (b, body) in self.bodies.iter_mut().enumerate() {
+                body.pressure_force_n = self.loads.total(b);
+            }
+        }
         self.pressure.correct(&ctx, &mut self.particles, &mut acc);
         if let Some(shifting) = self.config.shifting {
             shifting.apply(&ctx, &mut self.particles, &mut acc);
@@ -366,6 +398,23 @@ impl<const D: usize> Simulation<D> {
             max_speed_m_per_s: self.max_speed,
             neighbour_rebuilds: rebuilds,
         })
+    }
+
+    /// Gives every body particle its body's rigid velocity.
+    fn set_body_velocities(&mut self) {
+        if self.bodies.is_empty() {
+            return;
+        }
+        let bodies = &self.bodies;
+        let p = &mut self.particles;
+        p.velocity
+            .par_iter_mut()
+            .zip(p.position.par_iter().zip(p.body.par_iter()))
+            .for_each(|(u, (x, b))| {
+                if *b != NO_BODY {
+                    *u = bodies[*b as usize].velocity_at(x);
+                }
+            });
     }
 
     fn reorder_by_cell(&mut self) {

@@ -5,7 +5,7 @@
 use mps::geometry::{Region, Role, Shape, fill};
 use mps::neighbours::Neighbours;
 use mps::operators::{divergence, gradient, laplacian};
-use mps::{Domain, Kernel, Kind, Vect};
+use mps::{Domain, Kernel, Kind, NO_BODY, Vect};
 
 fn check<const D: usize>(re_lap_ratio: f64) -> (f64, f64, f64) {
     let l0 = 0.01;
@@ -19,6 +19,7 @@ fn check<const D: usize>(re_lap_ratio: f64) -> (f64, f64, f64) {
         },
         role: Role::Fluid,
         material: 0,
+        body: NO_BODY,
     };
     let p = fill(&domain, l0, kernel.re_max(), &[region]).unwrap();
     assert!(p.kind.iter().all(|&k| k == Kind::Fluid));

@@ -19,6 +19,18 @@
 //!   particle shifting ([`super::shifting`]), and where particles are compressed
 //!   (n > 1.03 n0) half the minimum-pressure repulsion is added.
 //!
+//! Two ways of splitting pressure and viscosity ([`PressureSettings::incremental`]):
+//! - the classic projection: the PPE gives the whole pressure each step from the predicted
+//!   velocity, with p = 0 at the free surface. It gives only the inertial pressure, which is
+//!   right for water but nothing beside the viscous pressure η ε̇ of the ground;
+//! - the rotational incremental scheme (Timmermans, Minev & van de Vosse 1996; Guermond,
+//!   Minev & Shen 2006): the viscous step sees the last pressure's gradient, the PPE solves
+//!   for the increment φ, and p ← p + φ − η ∇·u*. At a free surface the pressure relaxes
+//!   towards the traction-free value 2η n·D*·n instead of 0 (σ·n·n = 0). Measured on a
+//!   7e7 Pa·s block in plane-strain compression (10 particles across): the platen load is
+//!   21 % of the analytical 4ηε̇ with the classic projection (its pressure is 1e-4 Pa), 55 % with the increment and
+//!   p = 0 at the surface, and 102 % with the traction-free surface.
+//!
 //! Two wall pressures ([`WallPressure`]): the PPE's own values at the wall particles, or the
 //! values extrapolated from the fluid after the solve (Adami, Hu & Adams 2012,
 //! J. Comput. Phys. 231, 7057–7075): p_w = Σ_f [p_f + ρ_f g·(x_w − x_f)] w_wf / Σ_f w_wf, for
@@ -26,6 +38,7 @@
 //! a linear hydrostatic field through the wall.
 
 use super::Context;
+use crate::bodies::{Loads, NO_BODY};
 use crate::neighbours::CHUNK;
 use crate::operators::{divergence, for_each_within};
 use crate::particles::{Kind, Particles};
@@ -67,6 +80,9 @@ pub struct PressureSettings {
     /// through γ/Δt², an explosive pressure (a slumping Bingham block blew up this way at
     /// Δt = 10 ms); such pair defects are left to the collision treatment.
     pub max_density_error: f64,
+    /// The rotational incremental pressure correction (see [`PressureSolver::predict`]):
+    /// needed wherever viscous stresses, not inertia, set the pressure (the ground).
+    pub incremental: bool,
 }
 
 impl Default for PressureSettings {
@@ -82,6 +98,7 @@ impl Default for PressureSettings {
             },
             clamp_negative: true,
             max_density_error: 0.2,
+            incremental: false,
         }
     }
 }
@@ -96,9 +113,20 @@ pub struct PressureSolver {
     unknowns: Vec<u32>,
     rhs: Vec<f64>,
     solution: Vec<f64>,
+    /// ⟨∇·u*⟩ of each unknown, for the rotational correction.
+    divergence: Vec<f64>,
+    /// The field the correction takes the gradient of, per particle: the pressure, or in the
+    /// incremental scheme the increment φ.
+    field: Vec<f64>,
 }
 
 const NO_ROW: u32 = u32::MAX;
+
+/// In the incremental scheme a free-surface particle's pressure moves this fraction of the
+/// way to the traction-free value 2η n·D*·n each step. Measured on a Newtonian block
+/// (7e7 Pa·s) in plane-strain compression: at 1 the soil specimen's load oscillates from step
+/// to step (36 to 60 kPa); at 0.3 it is steady; at 0.05 it takes hundreds of steps to settle.
+const SURFACE_RELAXATION: f64 = 0.3;
 
 /// With the corrected gradient, particles whose number density exceeds this multiple of n0
 /// also get [`COMPRESSION_REPULSION`] times the minimum-pressure repulsion. Measured: without
@@ -106,6 +134,39 @@ const NO_ROW: u32 = u32::MAX;
 /// tank (190 % pressure error); with this onset (1.01 or 1.03) both pass.
 const COMPRESSION_REPULSION_ONSET: f64 = 1.03;
 const COMPRESSION_REPULSION: f64 = 0.5;
+
+/// n·D·n at particle `i` (1/s), with n the outward normal −Σ r w/|r| normalised and D from
+/// the corrected velocity gradient (Randles & Libersky 1996).
+fn normal_strain_rate<const D: usize>(
+    ctx: &Context<D>,
+    pos: &[Vect<D>],
+    vel: &[Vect<D>],
+    i: usize,
+) -> f64 {
+    let mut g = SMatrix::<f64, D, D>::zeros();
+    let mut m = SMatrix::<f64, D, D>::zeros();
+    let mut inward = Vect::<D>::zeros();
+    for_each_within(
+        ctx.domain,
+        ctx.neighbours,
+        pos,
+        i,
+        ctx.kernel.re_n,
+        |j, r, r2, w| {
+            g += (vel[j] - vel[i]) * r.transpose() * (w / r2);
+            m += r * r.transpose() * (w / r2);
+            inward += r * (w / r2.sqrt());
+        },
+    );
+    let Some(c) = m.try_inverse() else { return 0.0 };
+    if inward.norm() == 0.0 {
+        return 0.0;
+    }
+    let grad = g * c;
+    let d = (grad + grad.transpose()) * 0.5;
+    let n = -inward.normalize();
+    (n.transpose() * d * n)[0]
+}
 
 impl PressureSolver {
     pub fn new(settings: PressureSettings) -> Self {
@@ -122,27 +183,59 @@ impl PressureSolver {
 
     /// Assembles and solves the PPE at the predicted state; writes `p.pressure`.
     /// Needs number densities and surface flags of the predicted state.
+    ///
+    /// In the incremental scheme the unknown is the increment φ, and the new pressure is
+    /// p = p_old + φ − η_i ⟨∇·u*⟩_i at fluid particles, p_old + φ at walls.
     pub fn solve<const D: usize>(&mut self, ctx: &Context<D>, p: &mut Particles<D>) -> SolveStats {
         self.number_unknowns(p);
         self.assemble(ctx, p);
         let s = self.settings;
         self.solution.clear();
-        self.solution.extend(
-            self.unknowns
-                .iter()
-                .map(|&i| p.pressure[i as usize].max(0.0)),
-        );
+        if s.incremental {
+            self.solution.resize(self.unknowns.len(), 0.0);
+        } else {
+            self.solution.extend(
+                self.unknowns
+                    .iter()
+                    .map(|&i| p.pressure[i as usize].max(0.0)),
+            );
+        }
         let stats = self
             .pcg
             .solve(&self.matrix, &self.rhs, &mut self.solution, s.solver);
-        let (row_of, sol) = (&self.row_of, &self.solution);
+        let (row_of, sol, div) = (&self.row_of, &self.solution, &self.divergence);
+        let value = |i: usize| {
+            let r = row_of[i];
+            if r == NO_ROW { 0.0 } else { sol[r as usize] }
+        };
+        if s.incremental {
+            self.field.clear();
+            self.field
+                .par_extend((0..p.len()).into_par_iter().with_min_len(CHUNK).map(value));
+        }
+        let field = &self.field;
+        let (kind, eta) = (&p.kind, &p.viscosity_pa_s);
+        let (surf, pos, vel) = (&p.free_surface, &p.position, &p.velocity);
         p.pressure
             .par_iter_mut()
             .enumerate()
             .with_min_len(CHUNK)
             .for_each(|(i, pi)| {
                 let r = row_of[i];
-                *pi = if r == NO_ROW { 0.0 } else { sol[r as usize] };
+                *pi = if !s.incremental {
+                    value(i)
+                } else if r == NO_ROW {
+                    if kind[i] == Kind::Fluid && surf[i] {
+                        let traction_free = 2.0 * eta[i] * normal_strain_rate(ctx, pos, vel, i);
+                        *pi + SURFACE_RELAXATION * (traction_free - *pi)
+                    } else {
+                        0.0
+                    }
+                } else if kind[i] == Kind::Fluid {
+                    *pi + field[i] - eta[i] * div[r as usize]
+                } else {
+                    *pi + field[i]
+                };
                 if s.clamp_negative && *pi < 0.0 {
                     *pi = 0.0;
                 }
@@ -150,7 +243,59 @@ impl PressureSolver {
         if s.wall_pressure == WallPressure::Extrapolated {
             self.extrapolate_walls(ctx, p);
         }
+        if !s.incremental {
+            self.field.clear();
+            self.field.extend_from_slice(&p.pressure);
+        }
         stats
+    }
+
+    /// The first half of the incremental scheme, before the viscous solve: adds the
+    /// acceleration −⟨∇p⟩/ρ of the last step's pressure to `acc` (and its force to the bodies'
+    /// loads). With it the viscous step sees the pressure that balances the viscous stresses;
+    /// the PPE then solves for the increment, and the rotational term −η ∇·u* carries the
+    /// viscous part of the pressure over (Timmermans, Minev & van de Vosse 1996, Int. J. Numer.
+    /// Meth. Fluids 22, 673–688; Guermond, Minev & Shen 2006, Comput. Methods Appl. Mech.
+    /// Engrg. 195, 6011–6045). A step-by-step projection alone gives only the inertial pressure,
+    /// ρ W² ε̇/Δt, which is nothing beside η ε̇ for the ground: a compression test then carries
+    /// a quarter of its load.
+    pub fn predict<const D: usize>(&self, ctx: &Context<D>, p: &Particles<D>, acc: &mut [Vect<D>]) {
+        if self.settings.incremental {
+            self.accelerate(ctx, p, &p.pressure, acc, 1.0);
+        }
+    }
+
+    /// The pressure force of the fluid on each moving body ([`crate::bodies`]), in the
+    /// symmetric form l0^D (D/n0) Σ_i Σ_j∈body (p_i + p_j) r_ij w_ij/|r_ij|², dummies included.
+    /// The gradient itself is not pairwise antisymmetric (the minimum-pressure form sees
+    /// only differences), so its pair terms would miss a uniform pressure's load; this form
+    /// gives p·A for a uniform p on a flat lattice wall.
+    pub fn body_loads<const D: usize>(ctx: &Context<D>, p: &Particles<D>, loads: &mut Loads<D>) {
+        let re = ctx.kernel.re_n;
+        let coef = ctx.kernel.gradient_coefficient() * ctx.kernel.spacing_m.powi(D as i32);
+        loads
+            .par_per_particle()
+            .enumerate()
+            .with_min_len(CHUNK)
+            .for_each(|(i, slot)| {
+                if p.kind[i] != Kind::Fluid {
+                    return;
+                }
+                for_each_within(
+                    ctx.domain,
+                    ctx.neighbours,
+                    &p.position,
+                    i,
+                    re,
+                    |j, r, r2, w| {
+                        let b = p.body[j];
+                        if b != NO_BODY {
+                            slot[b as usize] +=
+                                r * ((p.pressure[i] + p.pressure[j]) * coef * w / r2);
+                        }
+                    },
+                );
+            });
     }
 
     /// Adami et al. (2012) wall pressures for every wall and dummy particle.
@@ -232,36 +377,65 @@ impl PressureSolver {
             );
             vals[diag_at] = diag;
         });
-        self.rhs.clear();
-        self.rhs
+        self.divergence.clear();
+        self.divergence
             .par_extend(unknowns.par_iter().with_min_len(CHUNK).map(|&i| {
-                let i = i as usize;
-                let div = divergence(ctx.domain, k, ctx.neighbours, &p.position, &p.velocity, i);
-                let compression = ((p.number_density[i] - k.n0) / k.n0).clamp(-cap, cap);
-                -(1.0 - gamma) / dt * div + gamma / (dt * dt) * compression
+                divergence(
+                    ctx.domain,
+                    k,
+                    ctx.neighbours,
+                    &p.position,
+                    &p.velocity,
+                    i as usize,
+                )
             }));
+        self.rhs.clear();
+        self.rhs.par_extend(
+            unknowns
+                .par_iter()
+                .zip(self.divergence.par_iter())
+                .with_min_len(CHUNK)
+                .map(|(&i, &div)| {
+                    let i = i as usize;
+                    let compression = ((p.number_density[i] - k.n0) / k.n0).clamp(-cap, cap);
+                    -(1.0 - gamma) / dt * div + gamma / (dt * dt) * compression
+                }),
+        );
     }
 
-    /// Corrects fluid velocities and positions with the chosen pressure gradient:
-    /// u += −Δt ∇p/ρ, x += −Δt² ∇p/ρ (`dv` is a work buffer).
+    /// Corrects fluid velocities and positions with the chosen pressure gradient of the
+    /// solved field (pressure, or increment φ): u += −Δt ∇φ/ρ, x += −Δt² ∇φ/ρ (`dv` is a
+    /// work buffer).
     pub fn correct<const D: usize>(
         &self,
         ctx: &Context<D>,
         p: &mut Particles<D>,
         dv: &mut Vec<Vect<D>>,
     ) {
-        let re = ctx.kernel.re_n;
-        let coef = ctx.kernel.gradient_coefficient();
         dv.clear();
         dv.resize(p.len(), Vect::<D>::zeros());
-        let pp = &*p;
+        self.accelerate(ctx, p, &self.field, dv, ctx.dt);
+        p.kick(dv, ctx.dt);
+    }
+
+    /// Adds −scale ⟨∇φ⟩_i/ρ_i to `out` for every fluid particle.
+    fn accelerate<const D: usize>(
+        &self,
+        ctx: &Context<D>,
+        pp: &Particles<D>,
+        field: &[f64],
+        out: &mut [Vect<D>],
+        scale: f64,
+    ) {
+        let re = ctx.kernel.re_n;
+        let coef = ctx.kernel.gradient_coefficient();
         let corrected = self.settings.gradient == PressureGradient::Corrected;
         // Dummy layers complete the number density only (with them in the corrected gradient
         // the hydrostatic tank blows up within 0.01 s).
         let counts = |j: usize| pp.kind[j] != Kind::Dummy;
         // p̂_i: the least pressure of i and its neighbours.
         let min_around = |i: usize| {
-            let mut least = pp.pressure[i];
+            let mut least = field[i];
             for_each_within(
                 ctx.domain,
                 ctx.neighbours,
@@ -270,65 +444,53 @@ impl PressureSolver {
                 re,
                 |j, _, _, _| {
                     if counts(j) {
-                        least = least.min(pp.pressure[j]);
+                        least = least.min(field[j]);
                     }
                 },
             );
             least
         };
-        dv.par_iter_mut()
+        let kick = |i: usize| -> Vect<D> {
+            if pp.kind[i] != Kind::Fluid {
+                return Vect::<D>::zeros();
+            }
+            let base = if corrected { field[i] } else { min_around(i) };
+            // g = Σ (p_j − base) r w/(r² ρ_ij); with the corrected gradient also the
+            // moment matrix m and the repulsion direction Σ r w/(r² ρ_ij).
+            let mut g = Vect::<D>::zeros();
+            let mut m = SMatrix::<f64, D, D>::zeros();
+            let mut spread = Vect::<D>::zeros();
+            for_each_within(
+                ctx.domain,
+                ctx.neighbours,
+                &pp.position,
+                i,
+                re,
+                |j, r, r2, w| {
+                    if counts(j) {
+                        let rho = ctx.interface_density(pp, i, j);
+                        g += r * ((field[j] - base) / r2 * w / rho);
+                        if corrected {
+                            m += r * r.transpose() * (w / r2);
+                            spread += r * (w / r2 / rho);
+                        }
+                    }
+                },
+            );
+            // A degenerate support (a lone particle) falls back to the plain sum.
+            let inverse = if corrected { m.try_inverse() } else { None };
+            let mut g = inverse.map_or(g * coef, |c| c * g);
+            if corrected && pp.number_density[i] > COMPRESSION_REPULSION_ONSET * ctx.kernel.n0 {
+                // Where particles crowd (impacts, splashes landing) the corrected gradient
+                // alone lets them pair up; half the minimum-pressure repulsion is added
+                // there. At rest n stays below the onset, so hydrostatics are untouched.
+                g += spread * ((field[i] - min_around(i)) * COMPRESSION_REPULSION * coef);
+            }
+            -g * scale
+        };
+        out.par_iter_mut()
             .enumerate()
             .with_min_len(CHUNK)
-            .for_each(|(i, a)| {
-                if pp.kind[i] != Kind::Fluid {
-                    return;
-                }
-                let base = if corrected {
-                    pp.pressure[i]
-                } else {
-                    min_around(i)
-                };
-                // g = Σ (p_j − base) r w/(r² ρ_ij); with the corrected gradient also the
-                // moment matrix m and the repulsion direction Σ r w/(r² ρ_ij).
-                let mut g = Vect::<D>::zeros();
-                let mut m = SMatrix::<f64, D, D>::zeros();
-                let mut spread = Vect::<D>::zeros();
-                for_each_within(
-                    ctx.domain,
-                    ctx.neighbours,
-                    &pp.position,
-                    i,
-                    re,
-                    |j, r, r2, w| {
-                        if counts(j) {
-                            let rho = ctx.interface_density(pp, i, j);
-                            g += r * ((pp.pressure[j] - base) / r2 * w / rho);
-                            if corrected {
-                                m += r * r.transpose() * (w / r2);
-                                spread += r * (w / r2 / rho);
-                            }
-                        }
-                    },
-                );
-                if !corrected {
-                    g *= coef;
-                } else {
-                    // A degenerate support (a lone particle) falls back to the plain sum.
-                    g = match m.try_inverse() {
-                        Some(c) => c * g,
-                        None => g * coef,
-                    };
-                    if pp.number_density[i] > COMPRESSION_REPULSION_ONSET * ctx.kernel.n0 {
-                        // Where particles crowd (impacts, splashes landing) the corrected
-                        // gradient alone lets them pair up; half the minimum-pressure
-                        // repulsion is added there. At rest n stays below the onset, so
-                        // hydrostatics are untouched.
-                        g += spread
-                            * ((pp.pressure[i] - min_around(i)) * COMPRESSION_REPULSION * coef);
-                    }
-                }
-                *a = -g * ctx.dt;
-            });
-        p.kick(dv, ctx.dt);
+            .for_each(|(i, a)| *a += kick(i));
     }
 }

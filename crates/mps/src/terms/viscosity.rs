@@ -16,6 +16,7 @@
 //! profile). Walls simply at rest let the flow slip by about 0.7 l0 (a 14.6 % error).
 
 use super::{Context, ExplicitTerm};
+use crate::bodies::{Loads, NO_BODY};
 use crate::neighbours::CHUNK;
 use crate::operators::for_each_within;
 use crate::particles::{Kind, Particles};
@@ -131,6 +132,38 @@ pub fn update_viscosity<const D: usize>(
         });
     p.shear_rate_per_s = rates;
     p.viscosity_pa_s = etas;
+}
+
+/// The viscous force of the fluid on each moving body ([`crate::bodies`]) at the current
+/// velocities: for the implicit scheme, called after the solve, these are exactly the wall
+/// terms of the backward-Euler step; for the explicit one they lag by the step.
+pub fn body_loads<const D: usize>(ctx: &Context<D>, p: &Particles<D>, loads: &mut Loads<D>) {
+    let re = ctx.kernel.re_lap;
+    let coef = ctx.kernel.laplacian_coefficient() * ctx.kernel.spacing_m.powi(D as i32);
+    loads
+        .par_per_particle()
+        .enumerate()
+        .with_min_len(CHUNK)
+        .for_each(|(i, slot)| {
+            if p.kind[i] != Kind::Fluid {
+                return;
+            }
+            let di = distance_to_wall(ctx, p, i, re);
+            for_each_within(
+                ctx.domain,
+                ctx.neighbours,
+                &p.position,
+                i,
+                re,
+                |j, _, _, w| {
+                    let b = p.body[j];
+                    if b != NO_BODY {
+                        let du = (p.velocity[i] - p.velocity[j]) * wall_factor(p, j, di);
+                        slot[b as usize] += du * (coef * pair_viscosity(p, i, j) * w);
+                    }
+                },
+            );
+        });
 }
 
 /// Explicit viscous acceleration from the particles' apparent viscosities.

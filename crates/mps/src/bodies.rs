@@ -1,0 +1,149 @@
+//! Rigid bodies made of wall and dummy particles that move with a prescribed motion (the
+//! platens of a compression test, a grouting rod), and the loads the fluid puts on them.
+//!
+//! A body's particles carry its rigid velocity u = v + ω e × (x − c), with e the axis normal
+//! to the plane of the first two axes (the vertical z in 3D, the out-of-plane axis in 2D), so
+//! the no-slip viscous term and the pressure equation see the moving wall. Each step the
+//! particles are rotated exactly by ω Δt about c and translated by v Δt; c moves with v.
+//! The schedule (what v and ω are at a given time) belongs to the caller, who may change
+//! them between steps.
+//!
+//! The load on a body is the force its particles exert on the fluid, with the sign reversed:
+//! the pair terms of the pressure gradient and of the viscous Laplacian in which a body
+//! particle appears, times the fluid particle's mass ρ l0^D (N in 3D, N/m in 2D). Contributions
+//! are gathered per fluid particle and summed in index order, so loads do not depend on the
+//! thread count.
+
+use crate::vector::Vect;
+
+/// The body id of a particle that belongs to no body (fixed walls and fluid).
+pub const NO_BODY: u16 = u16::MAX;
+
+/// A rigid body's motion and the load of the last step.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Body<const D: usize> {
+    pub name: String,
+    pub velocity_m_per_s: Vect<D>,
+    /// Angular velocity about the axis normal to the plane of axes 0 and 1 (rad/s,
+    /// anticlockwise seen from +z).
+    pub angular_velocity_rad_per_s: f64,
+    /// A point of the rotation axis; moves with the body.
+    pub centre_m: Vect<D>,
+    /// Force of the fluid on the body in the last step: pressure part.
+    pub pressure_force_n: Vect<D>,
+    /// Force of the fluid on the body in the last step: viscous part.
+    pub viscous_force_n: Vect<D>,
+}
+
+impl<const D: usize> Body<D> {
+    /// A body at rest whose rotation axis passes through `centre_m`.
+    pub fn new(name: impl Into<String>, centre_m: Vect<D>) -> Self {
+        Self {
+            name: name.into(),
+            velocity_m_per_s: Vect::<D>::zeros(),
+            angular_velocity_rad_per_s: 0.0,
+            centre_m,
+            pressure_force_n: Vect::<D>::zeros(),
+            viscous_force_n: Vect::<D>::zeros(),
+        }
+    }
+
+    /// Total force of the fluid on the body in the last step.
+    pub fn force_n(&self) -> Vect<D> {
+        self.pressure_force_n + self.viscous_force_n
+    }
+
+    /// The rigid velocity at `x`.
+    pub fn velocity_at(&self, x: &Vect<D>) -> Vect<D> {
+        let mut u = self.velocity_m_per_s;
+        let w = self.angular_velocity_rad_per_s;
+        if w != 0.0 {
+            let r = x - self.centre_m;
+            u[0] -= w * r[1];
+            u[1] += w * r[0];
+        }
+        u
+    }
+
+    /// Where the point `x` of the body is after `dt`.
+    pub fn displace(&self, x: &Vect<D>, dt: f64) -> Vect<D> {
+        let mut out = *x;
+        let angle = self.angular_velocity_rad_per_s * dt;
+        if angle != 0.0 {
+            let (s, c) = angle.sin_cos();
+            let r = x - self.centre_m;
+            out[0] = self.centre_m[0] + c * r[0] - s * r[1];
+            out[1] = self.centre_m[1] + s * r[0] + c * r[1];
+        }
+        out + self.velocity_m_per_s * dt
+    }
+}
+
+/// Per-fluid-particle load contributions, one slot per body, summed in index order.
+#[derive(Clone, Debug, Default)]
+pub struct Loads<const D: usize> {
+    bodies: usize,
+    slots: Vec<Vect<D>>,
+}
+
+impl<const D: usize> Loads<D> {
+    /// Zeroed slots for `particles` particles and `bodies` bodies.
+    pub fn reset(&mut self, particles: usize, bodies: usize) {
+        self.bodies = bodies;
+        self.slots.clear();
+        self.slots.resize(particles * bodies, Vect::<D>::zeros());
+    }
+
+    pub fn bodies(&self) -> usize {
+        self.bodies
+    }
+
+    /// The slots of every particle in turn (`bodies` entries each); empty without bodies.
+    pub fn per_particle(&mut self) -> std::slice::ChunksMut<'_, Vect<D>> {
+        self.slots.chunks_mut(self.bodies.max(1))
+    }
+
+    /// The parallel version of [`Loads::per_particle`].
+    pub fn par_per_particle(&mut self) -> rayon::slice::ChunksMut<'_, Vect<D>> {
+        use rayon::prelude::*;
+        self.slots.par_chunks_mut(self.bodies.max(1))
+    }
+
+    /// Sum over particles for body `b`, in index order.
+    pub fn total(&self, b: usize) -> Vect<D> {
+        self.slots
+            .iter()
+            .skip(b)
+            .step_by(self.bodies.max(1))
+            .fold(Vect::<D>::zeros(), |s, f| s + f)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rotation_is_exact_and_velocity_is_tangential() {
+        let mut b = Body::<3>::new("rod", Vect::<3>::new(1.0, 1.0, 0.0));
+        b.angular_velocity_rad_per_s = std::f64::consts::FRAC_PI_2;
+        b.velocity_m_per_s = Vect::<3>::new(0.0, 0.0, -0.5);
+        let x = Vect::<3>::new(2.0, 1.0, 3.0);
+        let y = b.displace(&x, 1.0);
+        assert!((y - Vect::<3>::new(1.0, 2.0, 2.5)).norm() < 1e-12);
+        let u = b.velocity_at(&x);
+        assert!((u - Vect::<3>::new(0.0, std::f64::consts::FRAC_PI_2, -0.5)).norm() < 1e-12);
+    }
+
+    #[test]
+    fn loads_sum_per_body() {
+        let mut l = Loads::<2>::default();
+        l.reset(3, 2);
+        for (i, s) in l.per_particle().enumerate() {
+            s[0] = Vect::<2>::new(i as f64, 0.0);
+            s[1] = Vect::<2>::new(0.0, 1.0);
+        }
+        assert_eq!(l.total(0), Vect::<2>::new(3.0, 0.0));
+        assert_eq!(l.total(1), Vect::<2>::new(0.0, 3.0));
+    }
+}
