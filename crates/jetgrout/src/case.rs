@@ -80,6 +80,7 @@ struct RawNumerics {
     clamp_negative_pressure: Option<bool>,
     pressure_gradient: Option<Spanned<String>>,
     wall_pressure: Option<Spanned<String>>,
+    pressure_scheme: Option<Spanned<String>>,
     shifting: Option<Q>,
     collision: Option<bool>,
     collision_distance: Option<Q>,
@@ -182,6 +183,9 @@ pub struct Numerics {
     pub corrected_gradient: bool,
     /// `true`: wall pressures extrapolated from the fluid; `false`: solved.
     pub extrapolated_wall_pressure: bool,
+    /// `true`: the rotational incremental scheme with a traction-free surface; `false`: the
+    /// classic projection.
+    pub incremental_pressure: bool,
     /// Shifting coefficient A (0: off).
     pub shifting: f64,
     pub collision: bool,
@@ -207,6 +211,7 @@ impl Default for Numerics {
             clamp_negative_pressure: true,
             corrected_gradient: false,
             extrapolated_wall_pressure: false,
+            incremental_pressure: false,
             shifting: 0.0,
             collision: true,
             collision_distance: 0.5,
@@ -531,6 +536,13 @@ impl Case {
                 ("solved", "extrapolated"),
                 d.extrapolated_wall_pressure,
                 "a wall pressure",
+            )?,
+            incremental_pressure: c.either(
+                "numerics.pressure_scheme",
+                &n.pressure_scheme,
+                ("projection", "incremental"),
+                d.incremental_pressure,
+                "a pressure scheme",
             )?,
             shifting: c.opt(
                 "numerics.shifting",

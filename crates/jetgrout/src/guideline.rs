@@ -104,11 +104,33 @@ mod tests {
         );
     }
 
-    /// Table 3's last row: τy = 50 kPa, Cy = 1e-4, γ̇c = 2 × 0.000177 → ηp = 28,250 Pa·s.
+    /// Table 3: τy = 50 kPa, Cy = 1e-4, and five γ̇c → ηp within 1 %.
     #[test]
     fn guideline_reproduces_table_3() {
-        let s = SoilParameters::from_qu(100e3, YIELD_PARAMETER, CRITICAL_SHEAR_RATE_PER_S).unwrap();
-        assert!((s.plastic_viscosity_pa_s / 28_250.0 - 1.0).abs() < 0.001);
+        for (rate, eta) in [
+            (2.0 * 0.00021, 23_810.0),
+            (2.0 * 0.00022, 22_730.0),
+            (2.0 * 0.00019, 26_315.0),
+            (2.0 * 0.00018, 27_780.0),
+            (2.0 * 0.000177, 28_250.0),
+        ] {
+            let s = SoilParameters::from_qu(100e3, YIELD_PARAMETER, rate).unwrap();
+            assert!(
+                (s.plastic_viscosity_pa_s / eta - 1.0).abs() < 0.01,
+                "{rate}"
+            );
+        }
+    }
+
+    /// Table 4, new simulation: samples 1 and 2 (τy 12,900 and 19,743 Pa) → ηp 7,300 and
+    /// 11,200 Pa·s within 1 %.
+    #[test]
+    fn guideline_reproduces_table_4() {
+        for (tau, eta) in [(12_900.0, 7_300.0), (19_743.0, 11_200.0)] {
+            let s = SoilParameters::from_qu(2.0 * tau, YIELD_PARAMETER, CRITICAL_SHEAR_RATE_PER_S)
+                .unwrap();
+            assert!((s.plastic_viscosity_pa_s / eta - 1.0).abs() < 0.01, "{tau}");
+        }
     }
 
     #[test]

@@ -143,6 +143,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Simulation<D>, RunError> {
     } else {
         WallPressure::Solved
     };
+    config.pressure.incremental = n.incremental_pressure;
     config.shifting = (n.shifting > 0.0).then_some(Shifting {
         coefficient: n.shifting,
     });

@@ -5,9 +5,9 @@
 //! fixed; the top one moves down at the constant speed ε̇·H0. The axial stress is the force
 //! of the specimen on the top platen divided by the area corrected for strain, A0/(1 − ε)
 //! (constant volume), with A0 = V0/H0 the volume of the specimen's particles over its height.
-//! qu is the peak stress, or the stress at 15 % strain if there is none; the test stops as
-//! JIS A 1216 says: at 15 % strain, 2 % of strain past the peak, or when the load has fallen
-//! to 2/3 of the peak.
+//! qu is the peak stress after the first 0.5 % of strain (the start-up), or the stress at 15 %
+//! strain if there is none; the test stops as JIS A 1216 says: at 15 % strain, 2 % of strain
+//! past the peak, or when the load has fallen to 2/3 of the peak.
 //!
 //! Why the strain rate matters (see docs/verification-uct.md): below its critical shear rate
 //! the ground is a Newtonian fluid of viscosity ηp/ε, so a homogeneous compression at axial
@@ -161,15 +161,20 @@ impl UctSettings {
                 across
             )));
         }
-        if self.max_strain >= 0.9 {
+        if !(0.01..0.9).contains(&self.max_strain) {
             return Err(UctError::Setup(format!(
-                "largest strain {} must stay below 0.9",
+                "largest strain {} must lie between 0.01 and 0.9",
                 self.max_strain
             )));
         }
         Ok(())
     }
 }
+
+/// The start-up of the first steps (the platen starts at full speed on a specimen at rest,
+/// and the pressure builds over a few steps) is not part of the curve's peak or of the stop
+/// rules: without this a 3D test at 2 %/min stopped on its start-up spike at 0.1 % strain.
+const SEATING_STRAIN: f64 = 0.005;
 
 /// The body index of each platen.
 const BOTTOM: u16 = 0;
@@ -298,6 +303,9 @@ fn run_in<const D: usize>(
             bottom_stress_pa: bottom,
         });
         progress(strain, stress);
+        if strain < SEATING_STRAIN {
+            continue;
+        }
         if stress > peak {
             peak = stress;
             at_peak = strain;

@@ -19,39 +19,51 @@ fn plane_strain() -> UctSettings {
     }
 }
 
-/// A Newtonian block of the ground's rigid viscosity carries the analytical 4ηε̇ (plane
-/// strain, no-slip platens), and the two platens' loads differ by the specimen's weight.
-#[test]
-fn newtonian_block_carries_the_analytical_stress() {
+/// Compresses a Newtonian block of the ground's rigid viscosity to 2 % strain; returns the
+/// final stress over the analytical 4ηε̇ (plane strain) or 3ηε̇ (cylinder) at the current
+/// rate, and the platens' load difference over the specimen's weight.
+fn newtonian_block(dimension: usize) -> (f64, f64) {
     let law = Rheology::Newtonian {
         viscosity_pa_s: 7e7,
     };
     let s = UctSettings {
+        dimension,
         max_strain: 0.02,
-        ..plane_strain()
+        ..UctSettings::default()
     };
     let r = uct::run(&law, &s, |_, _| {}).unwrap();
     let last = r.curve.last().unwrap();
     let rate = s.strain_rate_per_s / (1.0 - last.strain);
-    let analytical = uct::homogeneous_stress_pa(&law, rate, 2, ShearRateInvariant::Tresca);
-    let error = last.stress_pa / analytical - 1.0;
+    let analytical = uct::homogeneous_stress_pa(&law, rate, dimension, ShearRateInvariant::Tresca);
     let weight = s.density_kg_per_m3 * 9.81 * s.height_m;
-    let balance = (last.bottom_stress_pa - last.stress_pa) / weight - 1.0;
+    let balance = (last.bottom_stress_pa - last.stress_pa) / weight;
     println!(
-        "Newtonian 7e7 Pa·s, plane strain: {:.2} kPa against 4ηε̇ = {:.2} kPa ({:+.1} %); bottom − top = {:.3} kPa against ρgH = {:.3} kPa ({:+.1} %)",
+        "Newtonian 7e7 Pa·s, {dimension}D: {:.2} kPa against {:.2} kPa ({:.3}); bottom − top = {:.3} kPa against ρgH = {:.3} kPa",
         last.stress_pa / 1e3,
         analytical / 1e3,
-        100.0 * error,
+        last.stress_pa / analytical,
         (last.bottom_stress_pa - last.stress_pa) / 1e3,
         weight / 1e3,
-        100.0 * balance
     );
-    assert!(error.abs() < 0.05, "stress off by {:.1} %", 100.0 * error);
-    assert!(
-        balance.abs() < 0.10,
-        "force balance off by {:.1} %",
-        100.0 * balance
-    );
+    (last.stress_pa / analytical, balance)
+}
+
+/// Plane strain: the load is the analytical 4ηε̇ within 5 % (no-slip platens add a little),
+/// and the two platens' loads differ by the specimen's weight within 10 %.
+#[test]
+fn newtonian_block_carries_the_analytical_stress_plane_strain() {
+    let (ratio, balance) = newtonian_block(2);
+    assert!((ratio - 1.0).abs() < 0.05, "stress ratio {ratio:.3}");
+    assert!((balance - 1.0).abs() < 0.10, "force balance {balance:.3}");
+}
+
+/// Cylinder: the load is the analytical 3ηε̇ within 5 %.
+#[test]
+#[ignore = "fails: the cylinder carries 0.666 of 3ηε̇ (the pressure at the no-slip platens is about half of the 3ηε̇ it needs); see docs/verification-uct.md"]
+fn newtonian_block_carries_the_analytical_stress_cylinder() {
+    let (ratio, balance) = newtonian_block(3);
+    assert!((balance - 1.0).abs() < 0.10, "force balance {balance:.3}");
+    assert!((ratio - 1.0).abs() < 0.05, "stress ratio {ratio:.3}");
 }
 
 /// Runs the five soils of the paper with the guideline's parameters in `dimension`; returns

@@ -71,8 +71,9 @@ max = ["0.5 m", "0.5 m"]
 /// Runs `material` at rest in the tank for 10 s at steps of up to 50 ms and checks it stays
 /// put: creep speed below `creep_bound_m_per_s` after the first 0.5 s, the top within 1 % of
 /// the height, no particle lost.
-fn at_rest(material: &str, creep_bound_m_per_s: f64) {
+fn at_rest(material: &str, creep_bound_m_per_s: f64, numerics: &str) {
     let text = TANK
+        .replace("[time]", &format!("[numerics]\n{numerics}\n[time]"))
         .replace(
             "[materials.wall]",
             "[materials.syrup]\ndensity = 1000\nviscosity = \"1e4 Pa s\"\n[materials.wall]",
@@ -101,14 +102,18 @@ fn at_rest(material: &str, creep_bound_m_per_s: f64) {
 /// 50 ms step would need 0.1 m/s; a rigid material should not move at all.
 #[test]
 fn ground_stays_at_rest_in_a_tank() {
-    at_rest("ground-60kPa", 1e-4);
+    at_rest("ground-60kPa", 1e-4, "");
 }
 
 /// A Newtonian fluid of 1e4 Pa·s with the same bound.
 #[test]
-#[ignore = "fails: a spurious circulation of 1.5–5 cm/s, peaks of 0.49 m/s (the pressure-gradient defect of the hydrostatic test, balanced here by viscosity) swells the column by 4.3 cm in 10 s; see docs/validation.md"]
+#[ignore = "fails: with the incremental pressure scheme and extrapolated walls the largest speed after 0.5 s is 2.4e-3 m/s (bound 1e-4) and the column swells 4.3 mm in 10 s (classic scheme: 0.49 m/s and 4.3 cm); see docs/validation.md"]
 fn very_viscous_newtonian_fluid_stays_at_rest_in_a_tank() {
-    at_rest("syrup", 1e-4);
+    at_rest(
+        "syrup",
+        1e-4,
+        "pressure_scheme = \"incremental\"\nwall_pressure = \"extrapolated\"",
+    );
 }
 
 const BLOCK: &str = r#"
