@@ -10,6 +10,7 @@ use jetgrout::case::Case;
 use jetgrout::cases;
 use jetgrout::guideline::{self, SoilParameters};
 use jetgrout::run::{Progress, RunOptions, Summary, run};
+use jetgrout::spray::Spray;
 use jetgrout::units::{self, Dimension};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -100,12 +101,77 @@ enum Command {
         #[command(flatten)]
         args: soil::UctArgs,
     },
+    /// Spray settings from pressure and flow (Eqs. 1–2): velocity, nozzle size, momentum, power.
+    Spray {
+        #[command(flatten)]
+        jet: JetArgs,
+        /// One JSON object on stdout instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Analytical cutting reach of the jet in a soil of strength qu (turbulent-jet decay).
+    Estimate {
+        #[command(flatten)]
+        jet: JetArgs,
+        /// Unconfined compressive strength of the soil (the yield value is qu/2).
+        #[arg(long)]
+        qu: String,
+        /// Rod diameter, added to twice the reach for the column diameter.
+        #[arg(long, default_value = "0 m")]
+        rod_diameter: String,
+        /// One JSON object on stdout instead of text.
+        #[arg(long)]
+        json: bool,
+    },
     /// Measure particle-steps per second and PPE iterations on the dam-break cases.
     Bench {
         /// Only the smallest case of each dimension, few steps (a smoke test).
         #[arg(long)]
         quick: bool,
     },
+}
+
+/// A jet: pump pressure, density, and the flow or the nozzle diameter.
+#[derive(clap::Args, Clone)]
+struct JetArgs {
+    /// Pump (jet) pressure, e.g. "18 MPa".
+    #[arg(long)]
+    pressure: String,
+    /// Density of the jetted fluid, e.g. "1500 kg/m3" (a plain number is kg/m³).
+    #[arg(long)]
+    density: String,
+    /// Total flow, e.g. "90 L/min".
+    #[arg(long, conflicts_with = "nozzle_diameter")]
+    flow: Option<String>,
+    /// Diameter of each nozzle, e.g. "3.5 mm" (instead of --flow).
+    #[arg(long)]
+    nozzle_diameter: Option<String>,
+    /// Number of nozzles.
+    #[arg(long, default_value_t = 1)]
+    nozzles: u32,
+}
+
+impl JetArgs {
+    fn spray(&self) -> Result<Spray, String> {
+        let p = quantity("pressure", &self.pressure, Dimension::Pressure)?;
+        let rho = quantity("density", &self.density, Dimension::Density)?;
+        let s = match (&self.flow, &self.nozzle_diameter) {
+            (Some(q), None) => Spray::from_flow(
+                p,
+                rho,
+                quantity("flow", q, Dimension::FlowRate)?,
+                self.nozzles,
+            ),
+            (None, Some(d)) => Spray::from_nozzle(
+                p,
+                rho,
+                quantity("nozzle-diameter", d, Dimension::Length)?,
+                self.nozzles,
+            ),
+            _ => return Err("give --flow or --nozzle-diameter".into()),
+        };
+        s.map_err(|e| e.to_string())
+    }
 }
 
 #[derive(Subcommand)]
@@ -176,6 +242,13 @@ fn execute(command: Command) -> Result<(), String> {
         }
         Command::Bench { quick } => bench::run(quick),
         Command::Uct { soil, args } => soil::run_uct(&soil, &args),
+        Command::Spray { jet, json } => spray(&jet, json),
+        Command::Estimate {
+            jet,
+            qu,
+            rod_diameter,
+            json,
+        } => estimate(&jet, &qu, &rod_diameter, json),
         Command::Fit { qu, args } => soil::run_fit(&qu, &args),
         Command::Sweep {
             soil,
@@ -238,6 +311,74 @@ fn params(qu: &str, yield_parameter: f64, rate: Option<&str>, json: bool) -> Res
         println!(
             "rigid viscosity ηp/ε                 {:>12.4e} Pa·s",
             s.rigid_viscosity_pa_s
+        );
+    }
+    Ok(())
+}
+
+fn spray(jet: &JetArgs, json: bool) -> Result<(), String> {
+    let s = jet.spray()?;
+    if json {
+        println!("{}", serde_json::to_string(&s).map_err(|e| e.to_string())?);
+    } else {
+        println!(
+            "jet velocity v = √(2P/ρ)        {:>10.2} m/s  (Eq. 1)",
+            s.velocity_m_per_s
+        );
+        println!(
+            "flow Q                          {:>10.2} L/min",
+            s.flow_m3_per_s * 6e4
+        );
+        println!(
+            "nozzle area A = Q/(N v)         {:>10.4e} m²   (Eq. 2, {} nozzle(s))",
+            s.nozzle_area_m2, s.nozzles
+        );
+        println!(
+            "nozzle diameter                 {:>10.3} mm",
+            s.nozzle_diameter_mm
+        );
+        println!(
+            "momentum flux ρ Q v             {:>10.1} N",
+            s.momentum_flux_n
+        );
+        println!("hydraulic power P Q             {:>10.2} kW", s.power_kw);
+    }
+    Ok(())
+}
+
+fn estimate(jet: &JetArgs, qu: &str, rod: &str, json: bool) -> Result<(), String> {
+    let s = jet.spray()?;
+    let tau = 0.5 * soil::qu_pa(qu)?;
+    let rod_m = quantity("rod-diameter", rod, Dimension::Length)?;
+    if !(rod_m >= 0.0 && rod_m.is_finite()) {
+        return Err(format!(
+            "--rod-diameter must be zero or positive, got {rod}"
+        ));
+    }
+    let reach = s.reach_m(tau);
+    let diameter = rod_m + 2.0 * reach;
+    if json {
+        let v = serde_json::json!({
+            "reach_m": reach,
+            "column_diameter_m": diameter,
+            "yield_value_pa": tau,
+            "centreline_decay_k": jetgrout::spray::CENTRELINE_DECAY,
+            "spray": s,
+        });
+        println!("{v}");
+    } else {
+        println!(
+            "jet {:.1} m/s from {} nozzle(s) of {:.2} mm; soil yield value τy = qu/2 = {:.1} kPa",
+            s.velocity_m_per_s,
+            s.nozzles,
+            s.nozzle_diameter_mm,
+            tau / 1e3
+        );
+        println!(
+            "reach where ρu²/2 falls to τy (u = {} u0 d/x): {:.3} m; column diameter {:.3} m",
+            jetgrout::spray::CENTRELINE_DECAY,
+            reach,
+            diameter
         );
     }
     Ok(())

@@ -43,11 +43,70 @@ fn params_accepts_a_critical_shear_rate_with_units() {
     assert!((eta / 28_250.0 - 1.0).abs() < 1e-3, "{eta}");
 }
 
+/// Table 1 through `jetgrout spray --json`: 18.0 MPa slurry → 155.0 m/s within 0.5 %.
+#[test]
+fn spray_json_reproduces_table_1() {
+    let o = jetgrout(&[
+        "spray",
+        "--pressure",
+        "18MPa",
+        "--density",
+        "1500",
+        "--flow",
+        "90L/min",
+        "--nozzles",
+        "2",
+        "--json",
+    ]);
+    assert_eq!(o.status.code(), Some(0));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let speed = v["velocity_m_per_s"].as_f64().unwrap();
+    assert!((speed / 155.0 - 1.0).abs() < 0.005, "{speed}");
+    for key in [
+        "nozzle_area_m2",
+        "nozzle_diameter_mm",
+        "momentum_flux_n",
+        "power_kw",
+    ] {
+        assert!(v[key].as_f64().unwrap() > 0.0, "{key}");
+    }
+    let o = jetgrout(&[
+        "estimate",
+        "--pressure",
+        "18MPa",
+        "--density",
+        "1500",
+        "--flow",
+        "90L/min",
+        "--qu",
+        "60kPa",
+        "--json",
+    ]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(v["column_diameter_m"].as_f64().unwrap() > 0.5);
+}
+
 #[test]
 fn bad_values_give_one_message_and_exit_code_2() {
     for (args, expected) in [
         (vec!["params", "--qu=-3kPa"], "--qu must be positive"),
         (vec!["uct", "--qu", "200MPa"], "above 100 MPa"),
+        (
+            vec![
+                "spray",
+                "--pressure",
+                "0",
+                "--density",
+                "1500",
+                "--flow",
+                "90L/min",
+            ],
+            "pressure must be a positive number",
+        ),
+        (
+            vec!["spray", "--pressure", "18MPa", "--density", "1500"],
+            "give --flow or --nozzle-diameter",
+        ),
         (
             vec!["uct", "--qu", "60kPa", "--spacing", "20mm"],
             "too small",

@@ -8,5 +8,6 @@ pub mod guideline;
 pub mod library;
 pub mod plots;
 pub mod run;
+pub mod spray;
 pub mod uct;
 pub mod units;
