@@ -143,8 +143,17 @@ impl SoilArgs {
     }
 }
 
-/// qu from the command line, within (0, 100 MPa].
+/// qu from the command line, within (0, 100 MPa]. A plain number is read in Pa, and one
+/// below 1,000 (under 1 kPa, no soil) is refused as ambiguous: "60" meant 60 kPa.
 pub fn qu_pa(text: &str) -> Result<f64, String> {
+    if let Ok(plain) = text.trim().parse::<f64>()
+        && plain.abs() < 1e3
+        && plain != 0.0
+    {
+        return Err(format!(
+            "--qu {text} has no unit and would be {plain} Pa; write it with its unit, e.g. \"{plain} kPa\""
+        ));
+    }
     let qu = quantity("qu", text, Dimension::Pressure)?;
     if !(qu.is_finite() && qu > 0.0) {
         return Err(format!("--qu must be positive, got {text}"));

@@ -91,6 +91,7 @@ fn bad_values_give_one_message_and_exit_code_2() {
     for (args, expected) in [
         (vec!["params", "--qu=-3kPa"], "--qu must be positive"),
         (vec!["uct", "--qu", "200MPa"], "above 100 MPa"),
+        (vec!["fit", "--qu", "60"], "has no unit and would be 60 Pa"),
         (
             vec![
                 "spray",
