@@ -49,6 +49,8 @@ struct RawCase {
     materials: BTreeMap<String, RawMaterial>,
     #[serde(rename = "region")]
     regions: Spanned<Vec<Spanned<RawRegion>>>,
+    #[serde(rename = "nozzle", default)]
+    nozzles: Vec<Spanned<RawNozzle>>,
 }
 
 #[derive(Deserialize, Debug)]
@@ -247,6 +249,7 @@ pub struct Case {
     pub csv_every_s: Option<f64>,
     pub materials: Vec<MaterialSpec>,
     pub regions: Vec<Region>,
+    pub nozzles: Vec<NozzleSpec>,
     /// Legal but doubtful settings, for the user to read (the CLI prints them).
     pub warnings: Vec<String>,
 }
@@ -623,8 +626,23 @@ impl Case {
         for (k, r) in raw.regions.get_ref().iter().enumerate() {
             regions.push(read_region(&c, k, r, dimension, &mut materials)?);
         }
-        if !regions.iter().any(|r| r.kind == RegionKind::Fluid) {
-            return c.err("region", raw.regions.span(), "the case has no fluid region");
+        let mut nozzles = Vec::new();
+        for (k, r) in raw.nozzles.iter().enumerate() {
+            nozzles.push(read_nozzle(
+                &c,
+                k,
+                r,
+                dimension,
+                end_time_s,
+                &mut materials,
+            )?);
+        }
+        if !regions.iter().any(|r| r.kind == RegionKind::Fluid) && nozzles.is_empty() {
+            return c.err(
+                "region",
+                raw.regions.span(),
+                "the case has no fluid region and no nozzle",
+            );
         }
         let density = |r: &Region| materials[r.material].density_kg_per_m3;
         let fluid: Vec<f64> = regions
@@ -673,6 +691,7 @@ impl Case {
                 .collect(),
             materials,
             regions,
+            nozzles,
         })
     }
 }
@@ -778,6 +797,138 @@ fn read_material(c: &Checker, name: &str, m: &RawMaterial) -> Result<MaterialSpe
     })
 }
 
+/// The index of the material `name` names: defined in the case, or taken from the library
+/// (and then added to `materials`).
+fn material_index(
+    c: &Checker,
+    key: &str,
+    name: &Spanned<String>,
+    materials: &mut Vec<MaterialSpec>,
+) -> Result<usize, CaseError> {
+    if let Some(m) = materials.iter().position(|m| &m.name == name.get_ref()) {
+        return Ok(m);
+    }
+    if let Some(m) = library::find(name.get_ref()) {
+        materials.push(m);
+        return Ok(materials.len() - 1);
+    }
+    let known: Vec<&str> = materials.iter().map(|m| m.name.as_str()).collect();
+    c.err(
+        key,
+        name.span(),
+        format!(
+            "unknown material \"{}\" (defined: {}; library: {})",
+            name.get_ref(),
+            if known.is_empty() {
+                "none".into()
+            } else {
+                known.join(", ")
+            },
+            library::names().join(", ")
+        ),
+    )
+}
+
+/// An inflow nozzle: where, which way, how wide, how fast, how much, and when.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NozzleSpec {
+    /// Index into [`Case::materials`].
+    pub material: usize,
+    pub position_m: Vec<f64>,
+    /// Unit vector.
+    pub direction: Vec<f64>,
+    pub diameter_m: f64,
+    /// Jet speed: given, or √(2P/ρ) from a pressure (Eq. 1).
+    pub speed_m_per_s: f64,
+    /// Volume flow (m³/s; m²/s in 2D): given, or A v (Eq. 2).
+    pub flow_m3_per_s: f64,
+    pub start_s: f64,
+    pub end_s: f64,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+struct RawNozzle {
+    material: Spanned<String>,
+    position: Spanned<Vec<Quantity>>,
+    direction: Spanned<Vec<f64>>,
+    diameter: Q,
+    speed: Option<Q>,
+    pressure: Option<Q>,
+    flow: Option<Q>,
+    start: Option<Q>,
+    end: Option<Q>,
+}
+
+fn read_nozzle(
+    c: &Checker,
+    k: usize,
+    r: &Spanned<RawNozzle>,
+    dim: usize,
+    end_time_s: f64,
+    materials: &mut Vec<MaterialSpec>,
+) -> Result<NozzleSpec, CaseError> {
+    let key = |f: &str| format!("nozzle[{k}].{f}");
+    let span = r.span();
+    let r = r.get_ref();
+    let material = material_index(c, &key("material"), &r.material, materials)?;
+    let position_m = c.vector(&key("position"), &r.position, dim, Dimension::Length)?;
+    let d = r.direction.get_ref();
+    let norm = d.iter().map(|x| x * x).sum::<f64>().sqrt();
+    if d.len() != dim || !(norm > 0.0 && norm.is_finite()) {
+        return c.err(
+            &key("direction"),
+            r.direction.span(),
+            format!("needs {dim} components, not all zero"),
+        );
+    }
+    let direction = d.iter().map(|x| x / norm).collect();
+    let diameter_m = c.positive(&key("diameter"), &r.diameter, Dimension::Length)?;
+    let rho = materials[material].density_kg_per_m3;
+    let speed_m_per_s = match (&r.speed, &r.pressure) {
+        (Some(v), None) => c.positive(&key("speed"), v, Dimension::Velocity)?,
+        (None, Some(p)) => {
+            (2.0 * c.positive(&key("pressure"), p, Dimension::Pressure)? / rho).sqrt()
+        }
+        _ => return c.err(&key("speed"), span, "give either speed or pressure"),
+    };
+    let area = if dim == 2 {
+        diameter_m
+    } else {
+        std::f64::consts::PI * diameter_m * diameter_m / 4.0
+    };
+    let flow_m3_per_s = match &r.flow {
+        Some(q) => c.positive(&key("flow"), q, Dimension::FlowRate)?,
+        None => area * speed_m_per_s,
+    };
+    let start_s = c.opt(
+        &key("start"),
+        &r.start,
+        Dimension::Time,
+        0.0,
+        0.0,
+        end_time_s,
+    )?;
+    let end_s = c.opt(
+        &key("end"),
+        &r.end,
+        Dimension::Time,
+        end_time_s,
+        start_s,
+        f64::INFINITY,
+    )?;
+    Ok(NozzleSpec {
+        material,
+        position_m,
+        direction,
+        diameter_m,
+        speed_m_per_s,
+        flow_m3_per_s,
+        start_s,
+        end_s,
+    })
+}
+
 fn read_region(
     c: &Checker,
     k: usize,
@@ -788,35 +939,7 @@ fn read_region(
     let key = |f: &str| format!("region[{k}].{f}");
     let span = r.span();
     let r = r.get_ref();
-    let material = match materials
-        .iter()
-        .position(|m| &m.name == r.material.get_ref())
-    {
-        Some(m) => m,
-        None => match library::find(r.material.get_ref()) {
-            Some(m) => {
-                materials.push(m);
-                materials.len() - 1
-            }
-            None => {
-                let known: Vec<&str> = materials.iter().map(|m| m.name.as_str()).collect();
-                return c.err(
-                    &key("material"),
-                    r.material.span(),
-                    format!(
-                        "unknown material \"{}\" (defined: {}; library: {})",
-                        r.material.get_ref(),
-                        if known.is_empty() {
-                            "none".into()
-                        } else {
-                            known.join(", ")
-                        },
-                        library::names().join(", ")
-                    ),
-                );
-            }
-        },
-    };
+    let material = material_index(c, &key("material"), &r.material, materials)?;
     let need_vec = |f: &str, v: &Option<Spanned<Vec<Quantity>>>| match v {
         Some(v) => c.vector(&key(f), v, dim, Dimension::Length),
         None => c.err(&key(f), span.clone(), "is required for this region"),
@@ -1034,6 +1157,27 @@ max = ["250 mm", "0.5 m"]
 
     fn error_of(text: &str) -> String {
         Case::from_toml(text, "case.toml").unwrap_err().to_string()
+    }
+
+    #[test]
+    fn nozzles_are_read_and_checked() {
+        let nozzle = "\n[[nozzle]]\nmaterial = \"water\"\nposition = [0.1, 0.2]\ndirection = [3, 4]\ndiameter = \"4 mm\"\n";
+        let c = Case::from_toml(&format!("{GOOD}{nozzle}pressure = \"18 MPa\"\n"), "c").unwrap();
+        let n = &c.nozzles[0];
+        assert_eq!(n.direction, vec![0.6, 0.8]);
+        // Eq. 1 with water: √(2 × 18e6 / 1000) = 189.7 m/s; Eq. 2: Q = d v in 2D.
+        assert!((n.speed_m_per_s - 189.736_659_6).abs() < 1e-6);
+        assert!((n.flow_m3_per_s - 0.004 * n.speed_m_per_s).abs() < 1e-12);
+        let e = error_of(&format!("{GOOD}{nozzle}"));
+        assert!(
+            e.contains("nozzle[0].speed") && e.contains("either speed or pressure"),
+            "{e}"
+        );
+        let e = error_of(&format!(
+            "{GOOD}{}speed = 3\n",
+            nozzle.replace("[3, 4]", "[0, 0]")
+        ));
+        assert!(e.contains("nozzle[0].direction"), "{e}");
     }
 
     #[test]

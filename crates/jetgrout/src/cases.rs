@@ -29,6 +29,7 @@ pub const CASES: &[(&str, &str)] = &[
         "square-drop",
         include_str!("../../../cases/square-drop.toml"),
     ),
+    ("jet-in-air", include_str!("../../../cases/jet-in-air.toml")),
 ];
 
 /// The case `jetgrout run` runs without arguments.

@@ -3,6 +3,7 @@
 //! and `summary.json`.
 
 use crate::case::{Case, RegionKind, RegionShape};
+use mps::bodies::Nozzle;
 use mps::geometry::{self, GeometryError, Region, Role, Shape};
 use mps::io::{Frame, csv, vtu};
 use mps::terms::collision::Collision;
@@ -164,7 +165,24 @@ pub fn build<const D: usize>(case: &Case) -> Result<Simulation<D>, RunError> {
                 .with_surface_tension(m.surface_tension_n_per_m)
         })
         .collect();
-    Ok(Simulation::new(config, particles, materials))
+    let mut sim = Simulation::new(config, particles, materials);
+    sim.nozzles = case
+        .nozzles
+        .iter()
+        .map(|n| Nozzle {
+            material: n.material as u16,
+            body: None,
+            position_m: vect(&n.position_m),
+            direction: vect(&n.direction),
+            speed_m_per_s: n.speed_m_per_s,
+            flow_m3_per_s: n.flow_m3_per_s,
+            // Rounded up, so that one row per 0.9 l0 of travel carries at least Q.
+            across: ((n.diameter_m / case.spacing_m - 1e-9).ceil() as usize).max(1),
+            pending_m3: 0.0,
+            active: n.start_s <= 0.0,
+        })
+        .collect();
+    Ok(sim)
 }
 
 fn describe(s: &RegionShape) -> String {
@@ -212,6 +230,8 @@ pub struct Summary {
     pub wall_particles: usize,
     pub dummy_particles: usize,
     pub removed_particles: usize,
+    /// Particles the nozzles emitted.
+    pub emitted_particles: usize,
     pub steps: u64,
     pub simulated_time_s: f64,
     pub wall_time_s: f64,
@@ -350,6 +370,10 @@ fn run_dim<const D: usize>(
         if csv_every.is_some() {
             target = target.min(next_csv);
         }
+        // Nozzles switch on and off at step boundaries.
+        for (n, spec) in sim.nozzles.iter_mut().zip(&case.nozzles) {
+            n.active = t >= spec.start_s && t < spec.end_s;
+        }
         let n = sim.particles.len() as f64;
         match sim.step(target - t) {
             Ok(r) => {
@@ -394,6 +418,7 @@ fn run_dim<const D: usize>(
         wall_particles: counts.2,
         dummy_particles: counts.3,
         removed_particles: sim.removed(),
+        emitted_particles: sim.emitted(),
         steps,
         simulated_time_s: sim.time_s(),
         wall_time_s: wall,

@@ -79,6 +79,74 @@ impl<const D: usize> Body<D> {
     }
 }
 
+/// An inflow nozzle: emits fluid particles of `material` at `speed_m_per_s` along
+/// `direction`, at the volume flow `flow_m3_per_s`, from `position_m`; on a body it moves and
+/// turns with it and adds the body's velocity to the jet's.
+///
+/// A nozzle narrower than a particle keeps both the mass flux ρQ and the momentum flux ρQv:
+/// it emits rows of particles at the true jet speed v, as often as the emitted volume needs
+/// (one row of n particles of volume l0^D each time Q·t grows by n l0^D), so that the jet
+/// is a train of particles spaced v n l0^D/Q apart, more than l0 when the nozzle is small.
+/// Slowing the jet to fill a wider opening would keep the mass flux but lose momentum flux.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Nozzle<const D: usize> {
+    pub material: u16,
+    /// The body it is mounted on, if any (its position then moves with the body).
+    pub body: Option<usize>,
+    pub position_m: Vect<D>,
+    /// Unit vector of the jet.
+    pub direction: Vect<D>,
+    pub speed_m_per_s: f64,
+    pub flow_m3_per_s: f64,
+    /// Particles across the jet (rounded nozzle width over l0, at least 1).
+    pub across: usize,
+    /// Volume accumulated but not yet emitted (m³, or m² in 2D).
+    pub pending_m3: f64,
+    /// Whether the nozzle sprays now (a process schedule switches it).
+    pub active: bool,
+}
+
+impl<const D: usize> Nozzle<D> {
+    /// The points of one emitted row: `across` points spaced l0 apart, centred on the
+    /// nozzle, across the jet (in 3D, in the plane through the vertical axis when the jet is
+    /// horizontal, a square patch otherwise).
+    pub fn row(&self, spacing_m: f64) -> Vec<Vect<D>> {
+        let mut side = Vect::<D>::zeros();
+        // A direction normal to the jet: the vertical for horizontal jets, else axis 0.
+        side[D - 1] = 1.0;
+        if self.direction[D - 1].abs() > 0.9 {
+            side = Vect::<D>::zeros();
+            side[0] = 1.0;
+        }
+        let side = (side - self.direction * side.dot(&self.direction)).normalize();
+        let n = self.across;
+        let offsets: Vec<f64> = (0..n)
+            .map(|k| (k as f64 - 0.5 * (n as f64 - 1.0)) * spacing_m)
+            .collect();
+        if D == 2 {
+            return offsets
+                .iter()
+                .map(|o| self.position_m + side * *o)
+                .collect();
+        }
+        let other = {
+            let mut c = Vect::<D>::zeros();
+            // The cross product direction × side, written for D = 3.
+            c[0] = self.direction[1] * side[2] - self.direction[2] * side[1];
+            c[1] = self.direction[2] * side[0] - self.direction[0] * side[2];
+            c[2] = self.direction[0] * side[1] - self.direction[1] * side[0];
+            c
+        };
+        let mut out = Vec::new();
+        for a in &offsets {
+            for b in &offsets {
+                out.push(self.position_m + side * *a + other * *b);
+            }
+        }
+        out
+    }
+}
+
 /// Per-fluid-particle load contributions, one slot per body, summed in index order.
 #[derive(Clone, Debug, Default)]
 pub struct Loads<const D: usize> {
@@ -133,6 +201,26 @@ mod tests {
         assert!((y - Vect::<3>::new(1.0, 2.0, 2.5)).norm() < 1e-12);
         let u = b.velocity_at(&x);
         assert!((u - Vect::<3>::new(0.0, std::f64::consts::FRAC_PI_2, -0.5)).norm() < 1e-12);
+    }
+
+    #[test]
+    fn nozzle_rows_are_centred_across_the_jet() {
+        let n = Nozzle::<3> {
+            material: 0,
+            body: None,
+            position_m: Vect::<3>::new(0.0, 0.0, 1.0),
+            direction: Vect::<3>::new(1.0, 0.0, 0.0),
+            speed_m_per_s: 10.0,
+            flow_m3_per_s: 1e-3,
+            across: 2,
+            pending_m3: 0.0,
+            active: true,
+        };
+        let row = n.row(0.01);
+        assert_eq!(row.len(), 4);
+        let centre = row.iter().fold(Vect::<3>::zeros(), |s, x| s + x) / 4.0;
+        assert!((centre - n.position_m).norm() < 1e-12);
+        assert!(row.iter().all(|x| x[0].abs() < 1e-12));
     }
 
     #[test]

@@ -162,6 +162,8 @@ pub fn wall_depth(re_max: f64, spacing: f64) -> f64 {
 /// Fills the regions on the lattice of spacing `l0`. Later fluid regions take precedence over
 /// earlier ones; walls take precedence over fluid. Wall particles within √D·l0 of open space
 /// become [`Kind::Wall`], deeper ones [`Kind::Dummy`] up to [`wall_depth`], the rest is dropped.
+/// Fluid regions that all fall inside walls or outside the domain are an error; no fluid
+/// region at all is not (the fluid may come from nozzles).
 pub fn fill<const D: usize>(
     domain: &Domain<D>,
     spacing: f64,
@@ -224,7 +226,7 @@ pub fn fill<const D: usize>(
             }
         });
     }
-    if !any_fluid {
+    if !any_fluid && !fluids.is_empty() {
         return Err(GeometryError::NoFluid);
     }
     Ok(particles)

@@ -1,6 +1,6 @@
 //! The simulation: state, configuration and the semi-implicit time step.
 
-use crate::bodies::{Body, Loads, NO_BODY};
+use crate::bodies::{Body, Loads, NO_BODY, Nozzle};
 use crate::domain::Domain;
 use crate::kernel::Kernel;
 use crate::material::Material;
@@ -164,6 +164,11 @@ pub struct Simulation<const D: usize> {
     /// Moving bodies, indexed by [`Particles::body`]; the caller sets their motion between
     /// steps and reads their loads after each.
     pub bodies: Vec<Body<D>>,
+    /// Inflow nozzles; the caller may switch them and change their flow between steps.
+    pub nozzles: Vec<Nozzle<D>>,
+    /// Particles emitted by the nozzles so far.
+    emitted: usize,
+    next_id: u32,
     explicit: Vec<Box<dyn ExplicitTerm<D>>>,
     implicit_viscosity: Option<ImplicitViscosity>,
     pressure: PressureSolver,
@@ -221,6 +226,7 @@ impl<const D: usize> Simulation<D> {
                 None
             }
         };
+        let next_id = particles.id.iter().max().map_or(0, |m| m + 1);
         let skin = config.neighbour_skin_ratio * config.kernel.spacing_m;
         let neighbours = Neighbours::new(config.kernel.re_max(), skin);
         let pressure = PressureSolver::new(config.pressure);
@@ -229,6 +235,9 @@ impl<const D: usize> Simulation<D> {
             particles,
             materials,
             bodies: Vec::new(),
+            nozzles: Vec::new(),
+            emitted: 0,
+            next_id,
             explicit,
             implicit_viscosity,
             pressure,
@@ -260,6 +269,11 @@ impl<const D: usize> Simulation<D> {
         self.steps
     }
 
+    /// Particles emitted by the nozzles so far.
+    pub fn emitted(&self) -> usize {
+        self.emitted
+    }
+
     /// Particles removed so far because they left the domain.
     pub fn removed(&self) -> usize {
         self.removed
@@ -278,8 +292,15 @@ impl<const D: usize> Simulation<D> {
     pub fn next_time_step(&self) -> f64 {
         let c = &self.config;
         let mut dt = c.max_time_step_s;
-        if self.max_speed > 0.0 {
-            dt = dt.min(c.courant * c.kernel.spacing_m / self.max_speed);
+        let jets = self
+            .nozzles
+            .iter()
+            .filter(|n| n.active)
+            .map(|n| n.speed_m_per_s)
+            .fold(0.0, f64::max);
+        let fastest = self.max_speed.max(jets);
+        if fastest > 0.0 {
+            dt = dt.min(c.courant * c.kernel.spacing_m / fastest);
         }
         let ctx = self.context(dt);
         for t in &self.explicit {
@@ -307,6 +328,7 @@ impl<const D: usize> Simulation<D> {
                 min_s: self.config.min_time_step_s,
             });
         }
+        self.emit(dt);
         let mut rebuilds = 0;
         if self.config.reorder_every > 0 && self.steps.is_multiple_of(self.config.reorder_every) {
             self.reorder_by_cell();
@@ -347,6 +369,13 @@ impl<const D: usize> Simulation<D> {
             }
         }
         let bodies = &self.bodies;
+        for n in self.nozzles.iter_mut() {
+            if let Some(b) = n.body {
+                let tip = bodies[b].displace(&(n.position_m + n.direction), dt);
+                n.position_m = bodies[b].displace(&n.position_m, dt);
+                n.direction = (tip - n.position_m).normalize();
+            }
+        }
         p.velocity
             .par_iter()
             .zip(p.position.par_iter_mut())
@@ -398,6 +427,50 @@ impl<const D: usize> Simulation<D> {
             max_speed_m_per_s: self.max_speed,
             neighbour_rebuilds: rebuilds,
         })
+    }
+
+    /// Emits the rows of particles the active nozzles owe after `dt` (see [`Nozzle`]).
+    fn emit(&mut self, dt: f64) {
+        let l0 = self.config.kernel.spacing_m;
+        let volume = l0.powi(D as i32);
+        let before = self.particles.len();
+        for n in self.nozzles.iter_mut().filter(|n| n.active) {
+            n.pending_m3 += n.flow_m3_per_s * dt;
+            let row = n.row(l0);
+            let row_volume = row.len() as f64 * volume;
+            let carried = n.body.map(|b| &self.bodies[b]);
+            // A row goes out only into free space: emitting onto a particle would put two
+            // particles at a point (an unbounded number density). The volume waits instead.
+            let p = &self.particles;
+            let clear = 0.9 * l0;
+            let blocked = row.iter().any(|x| {
+                p.position
+                    .par_iter()
+                    .any(|y| (y - x).norm_squared() < clear * clear)
+            });
+            if blocked {
+                continue;
+            }
+            if n.pending_m3 >= row_volume {
+                for x in &row {
+                    let mut u = n.direction * n.speed_m_per_s;
+                    if let Some(b) = carried {
+                        u += b.velocity_at(x);
+                    }
+                    self.particles.push(Kind::Fluid, n.material, *x);
+                    *self.particles.velocity.last_mut().expect("just pushed") = u;
+                    // Ids stay unique after removals: new ones continue the count.
+                    *self.particles.id.last_mut().expect("just pushed") = self.next_id;
+                    self.next_id += 1;
+                }
+                n.pending_m3 -= row_volume;
+            }
+        }
+        let added = self.particles.len() - before;
+        if added > 0 {
+            self.emitted += added;
+            self.neighbours.invalidate();
+        }
     }
 
     /// Gives every body particle its body's rigid velocity.
@@ -459,6 +532,11 @@ impl<const D: usize> Simulation<D> {
                 |a, b| if b.0 > a.0 || b.0.is_nan() { b } else { a },
             );
         if worst.1 == usize::MAX {
+            // Before an active nozzle's first row there is legitimately no fluid.
+            if self.nozzles.iter().any(|n| n.active) {
+                self.max_speed = 0.0;
+                return Ok(());
+            }
             return Err(StepError::NoFluid { step, time_s });
         }
         let id = p.id[worst.1];

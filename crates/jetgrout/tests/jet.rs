@@ -1,0 +1,71 @@
+//! Issue 5: the inflow nozzle. A horizontal water jet into air under gravity (the embedded
+//! `jet-in-air` case) must keep the nozzle's mass flux ρQ and momentum flux ρQv and follow
+//! the ballistic arc y = y0 − g x²/(2v²) of its particles.
+
+mod common;
+
+use common::{case, run_to};
+use jetgrout::run::build;
+use mps::Kind;
+
+/// Runs `jet-in-air` with nozzle diameter `d` (m); returns (emitted volume over Q t,
+/// largest |y − arc| over l0, mean jet speed over v) of the particles still in the air.
+fn jet(d: f64) -> (f64, f64, f64) {
+    let mut c = case("jet-in-air");
+    c.nozzles[0].diameter_m = d;
+    c.nozzles[0].flow_m3_per_s = d * c.nozzles[0].speed_m_per_s;
+    let (v, q, x0, y0) = (
+        c.nozzles[0].speed_m_per_s,
+        c.nozzles[0].flow_m3_per_s,
+        c.nozzles[0].position_m[0],
+        c.nozzles[0].position_m[1],
+    );
+    let l0 = c.spacing_m;
+    let mut sim = build::<2>(&c).unwrap();
+    let t_end = 0.2;
+    run_to(&mut sim, t_end, |_| {});
+    let emitted = sim.emitted() as f64 * l0 * l0 / (q * t_end);
+    let p = &sim.particles;
+    let air: Vec<usize> = (0..p.len())
+        .filter(|&i| p.kind[i] == Kind::Fluid && p.position[i][1] > 0.05)
+        .collect();
+    let worst = air
+        .iter()
+        .map(|&i| {
+            let x = p.position[i][0] - x0;
+            let arc = y0 - 9.81 * x * x / (2.0 * v * v);
+            (p.position[i][1] - arc).abs() / l0
+        })
+        .fold(0.0, f64::max);
+    let speed = air.iter().map(|&i| p.velocity[i][0]).sum::<f64>() / air.len() as f64 / v;
+    println!(
+        "nozzle {:.1} mm (l0 {:.1} mm): emitted volume {:.4} of Q t, largest |y − arc| {:.2} l0 over {} particles, mean vx {:.4} v",
+        d * 1e3,
+        l0 * 1e3,
+        emitted,
+        worst,
+        air.len(),
+        speed
+    );
+    (emitted, worst, speed)
+}
+
+/// A nozzle two particles wide: mass flux within one row (2 particles) of Q t, momentum
+/// kept (mean horizontal speed within 1 % of v), the arc within one spacing.
+#[test]
+fn jet_in_air_keeps_its_fluxes_and_follows_the_ballistic_arc() {
+    let (emitted, worst, speed) = jet(0.005);
+    assert!((emitted - 1.0).abs() < 0.02, "emitted {emitted}");
+    assert!((speed - 1.0).abs() < 0.01, "speed {speed}");
+    assert!(worst < 1.0, "arc off by {worst} l0");
+}
+
+/// A nozzle narrower than a particle (1 mm at l0 = 2.5 mm): the same mass and momentum
+/// fluxes, carried by a train of particles spaced 6.25 l0 apart.
+#[test]
+fn sub_particle_nozzle_keeps_mass_and_momentum_flux() {
+    let (emitted, worst, speed) = jet(0.001);
+    assert!((emitted - 1.0).abs() < 0.05, "emitted {emitted}");
+    assert!((speed - 1.0).abs() < 0.01, "speed {speed}");
+    assert!(worst < 1.0, "arc off by {worst} l0");
+}
