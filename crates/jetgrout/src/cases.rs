@@ -30,6 +30,7 @@ pub const CASES: &[(&str, &str)] = &[
         include_str!("../../../cases/square-drop.toml"),
     ),
     ("jet-in-air", include_str!("../../../cases/jet-in-air.toml")),
+    ("free-jet", include_str!("../../../cases/free-jet.toml")),
 ];
 
 /// The case `jetgrout run` runs without arguments.

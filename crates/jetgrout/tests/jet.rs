@@ -69,3 +69,72 @@ fn sub_particle_nozzle_keeps_mass_and_momentum_flux() {
     assert!((speed - 1.0).abs() < 0.01, "speed {speed}");
     assert!(worst < 1.0, "arc off by {worst} l0");
 }
+
+/// A 2D jet at 10 m/s from a 2.5 mm slot into still water: the centreline velocity,
+/// averaged over 0.05–0.08 s in 1 cm bins, against Görtler's plane turbulent jet
+/// u_m/U0 = 2.40 √(b0/x) (Schlichting, *Boundary-Layer Theory*, σ = 7.67).
+#[test]
+#[ignore = "fails: the particle jet flaps and its rows wait a third of the time behind the water at the exit (emitted 0.65 of Q t); centreline speed 0.33, 0.75, 0.97, 1.29 of Görtler's at x/b0 = 8, 16, 24, 32; see docs/verification-jet.md"]
+fn free_jet_into_water_centreline_decay() {
+    let c = case("free-jet");
+    let n = &c.nozzles[0];
+    let (v, b0, x0, y0) = (
+        n.speed_m_per_s,
+        n.diameter_m,
+        n.position_m[0],
+        n.position_m[1],
+    );
+    let l0 = c.spacing_m;
+    let mut sim = build::<2>(&c).unwrap();
+    let bins = [0.02, 0.04, 0.06, 0.08];
+    let mut sums = [0.0f64; 4];
+    let mut counts = [0usize; 4];
+    run_to(&mut sim, 0.08, |s| {
+        if s.time_s() < 0.05 {
+            return;
+        }
+        let p = &s.particles;
+        for i in 0..p.len() {
+            if p.kind[i] != Kind::Fluid || (p.position[i][1] - y0).abs() > l0 {
+                continue;
+            }
+            let x = p.position[i][0] - x0;
+            for (k, &b) in bins.iter().enumerate() {
+                if (x - b).abs() < 0.005 {
+                    sums[k] += p.velocity[i][0];
+                    counts[k] += 1;
+                }
+            }
+        }
+    });
+    let q = n.flow_m3_per_s;
+    let emitted = sim.emitted() as f64 * l0 * l0 / (q * 0.08);
+    println!(
+        "free jet: emitted {emitted:.3} of Q t, {} removed",
+        sim.removed()
+    );
+    let mut worst: f64 = 0.0;
+    for (k, &b) in bins.iter().enumerate() {
+        let u = sums[k] / counts[k].max(1) as f64;
+        let theory = v * (2.40 * (b0 / b).sqrt()).min(1.0);
+        println!(
+            "x = {:.0} mm (x/b0 = {:.0}): u_c = {:.2} m/s, Görtler {:.2} m/s, ratio {:.2}",
+            b * 1e3,
+            b / b0,
+            u,
+            theory,
+            u / theory
+        );
+        worst = worst.max((u / theory - 1.0).abs());
+    }
+    assert_eq!(sim.removed(), 0);
+    assert!(
+        emitted > 0.95,
+        "the nozzle was blocked: emitted {emitted:.3} of Q t"
+    );
+    assert!(
+        worst < 0.25,
+        "centreline speed off Görtler's by {:.0} %",
+        100.0 * worst
+    );
+}
