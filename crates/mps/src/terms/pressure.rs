@@ -8,7 +8,8 @@
 //!
 //! and the weak-compressibility term α p/Δt² of Ikeda et al. (2001). The pair coefficient
 //! uses the interface density 2/(ρ_i + ρ_j) (Shakibaeinia & Jin 2012), which keeps the matrix
-//! symmetric; free-surface particles are Dirichlet (p = 0) and dummy particles are left out.
+//! symmetric; free-surface particles are Dirichlet (p = 0, or in the incremental scheme the
+//! traction-free value below) and dummy particles are left out.
 //! Two pressure gradients ([`PressureGradient`]):
 //! - Koshizuka's minimum-pressure form, ⟨∇p⟩_i = (D/n0) Σ_j (p_j − p̂_i) r_ij/|r_ij|² w_ij,
 //!   with p̂_i the least pressure around i. Its repulsion (p_i − p̂_i) Σ r w/r² makes a square
@@ -27,9 +28,10 @@
 //!   Minev & Shen 2006): the viscous step sees the last pressure's gradient, the PPE solves
 //!   for the increment φ, and p ← p + φ − η ∇·u*. At a free surface the pressure relaxes
 //!   towards the traction-free value 2η n·D*·n instead of 0 (σ·n·n = 0). Measured on a
-//!   7e7 Pa·s block in plane-strain compression (10 particles across): the platen load is
-//!   21 % of the analytical 4ηε̇ with the classic projection (its pressure is 1e-4 Pa), 55 % with the increment and
-//!   p = 0 at the surface, and 102 % with the traction-free surface.
+//!   7e7 Pa·s block in plane-strain compression (10 particles across), the platen load is:
+//!   21 % of the analytical 4ηε̇ with the classic projection (its pressure is 1e-4 Pa);
+//!   55 % with the increment and p = 0 at the surface; 104 % with the traction-free surface.
+//!   A cylinder still carries only 67 % of 3ηε̇ (docs/verification-uct.md).
 //!
 //! Two wall pressures ([`WallPressure`]): the PPE's own values at the wall particles, or the
 //! values extrapolated from the fluid after the solve (Adami, Hu & Adams 2012,
