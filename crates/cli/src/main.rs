@@ -424,7 +424,7 @@ fn run_case(case: &Case, args: &RunArgs) -> Result<(), String> {
     let summary: Summary = result.map_err(|e| e.to_string())?;
     if !args.quiet {
         println!(
-            "{}: {} particles ({} fluid), {} steps to t = {:.4} s in {:.1} s: {:.3e} particle-steps/s, CG mean {:.1} / max {} iterations; {} removed; outputs in {}",
+            "{}: {} particles ({} fluid), {} steps to t = {:.4} s in {:.1} s: {:.3e} particle-steps/s, CG mean {:.1} / max {} iterations; {} emitted, {} removed; outputs in {}",
             summary.case,
             summary.particles,
             summary.fluid_particles,
@@ -434,6 +434,7 @@ fn run_case(case: &Case, args: &RunArgs) -> Result<(), String> {
             summary.particle_steps_per_s,
             summary.mean_cg_iterations,
             summary.max_cg_iterations,
+            summary.emitted_particles,
             summary.removed_particles,
             out.display()
         );

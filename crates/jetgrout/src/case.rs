@@ -83,6 +83,7 @@ struct RawNumerics {
     pressure_gradient: Option<Spanned<String>>,
     wall_pressure: Option<Spanned<String>>,
     pressure_scheme: Option<Spanned<String>>,
+    smagorinsky: Option<Q>,
     shifting: Option<Q>,
     collision: Option<bool>,
     collision_distance: Option<Q>,
@@ -188,6 +189,8 @@ pub struct Numerics {
     /// `true`: the rotational incremental scheme with a traction-free surface; `false`: the
     /// classic projection.
     pub incremental_pressure: bool,
+    /// Smagorinsky constant of the sub-particle-scale turbulence model (0: off).
+    pub smagorinsky: f64,
     /// Shifting coefficient A (0: off).
     pub shifting: f64,
     pub collision: bool,
@@ -214,6 +217,7 @@ impl Default for Numerics {
             corrected_gradient: false,
             extrapolated_wall_pressure: false,
             incremental_pressure: false,
+            smagorinsky: 0.0,
             shifting: 0.0,
             collision: true,
             collision_distance: 0.5,
@@ -546,6 +550,14 @@ impl Case {
                 ("projection", "incremental"),
                 d.incremental_pressure,
                 "a pressure scheme",
+            )?,
+            smagorinsky: c.opt(
+                "numerics.smagorinsky",
+                &n.smagorinsky,
+                Dimension::Dimensionless,
+                d.smagorinsky,
+                0.0,
+                0.5,
             )?,
             shifting: c.opt(
                 "numerics.shifting",

@@ -145,6 +145,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Simulation<D>, RunError> {
         WallPressure::Solved
     };
     config.pressure.incremental = n.incremental_pressure;
+    config.smagorinsky = (n.smagorinsky > 0.0).then_some(n.smagorinsky);
     config.shifting = (n.shifting > 0.0).then_some(Shifting {
         coefficient: n.shifting,
     });

@@ -70,11 +70,11 @@ fn sub_particle_nozzle_keeps_mass_and_momentum_flux() {
     assert!(worst < 1.0, "arc off by {worst} l0");
 }
 
-/// A 2D jet at 10 m/s from a 2.5 mm slot into still water: the centreline velocity,
-/// averaged over 0.05–0.08 s in 1 cm bins, against Görtler's plane turbulent jet
+/// A 2D jet at 10 m/s from a 10 mm slot into still water: the centreline velocity,
+/// averaged over 0.1–0.15 s in 1 cm bins, against Görtler's plane turbulent jet
 /// u_m/U0 = 2.40 √(b0/x) (Schlichting, *Boundary-Layer Theory*, σ = 7.67).
 #[test]
-#[ignore = "fails: the particle jet flaps and its rows wait a third of the time behind the water at the exit (emitted 0.65 of Q t); centreline speed 0.33, 0.75, 0.97, 1.29 of Görtler's at x/b0 = 8, 16, 24, 32; see docs/verification-jet.md"]
+#[ignore = "fails: with C_s = 0.12 the centreline speed is 0.95, 1.10, 1.30, 1.28 of Görtler's at x/b0 = 5, 10, 20, 30 (the jet decays too slowly); 5 minutes; see docs/verification-jet.md"]
 fn free_jet_into_water_centreline_decay() {
     let c = case("free-jet");
     let n = &c.nozzles[0];
@@ -86,16 +86,16 @@ fn free_jet_into_water_centreline_decay() {
     );
     let l0 = c.spacing_m;
     let mut sim = build::<2>(&c).unwrap();
-    let bins = [0.02, 0.04, 0.06, 0.08];
+    let bins = [0.05, 0.1, 0.2, 0.3];
     let mut sums = [0.0f64; 4];
     let mut counts = [0usize; 4];
-    run_to(&mut sim, 0.08, |s| {
-        if s.time_s() < 0.05 {
+    run_to(&mut sim, 0.15, |s| {
+        if s.time_s() < 0.1 {
             return;
         }
         let p = &s.particles;
         for i in 0..p.len() {
-            if p.kind[i] != Kind::Fluid || (p.position[i][1] - y0).abs() > l0 {
+            if p.kind[i] != Kind::Fluid || (p.position[i][1] - y0).abs() > 1.5 * l0 {
                 continue;
             }
             let x = p.position[i][0] - x0;
@@ -108,7 +108,7 @@ fn free_jet_into_water_centreline_decay() {
         }
     });
     let q = n.flow_m3_per_s;
-    let emitted = sim.emitted() as f64 * l0 * l0 / (q * 0.08);
+    let emitted = sim.emitted() as f64 * l0 * l0 / (q * 0.15);
     println!(
         "free jet: emitted {emitted:.3} of Q t, {} removed",
         sim.removed()

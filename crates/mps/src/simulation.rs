@@ -62,6 +62,9 @@ pub struct Config<const D: usize> {
     pub viscosity: ViscosityScheme,
     /// How the strain-rate tensor becomes the shear rate of the rheology laws.
     pub shear_rate_invariant: ShearRateInvariant,
+    /// Smagorinsky constant C_s of the sub-particle-scale eddy viscosity (`None`: off). With
+    /// it the viscous step is implicit (the eddy viscosity is not known in advance).
+    pub smagorinsky: Option<f64>,
 }
 
 /// How the viscous term is integrated.
@@ -102,6 +105,7 @@ impl<const D: usize> Config<D> {
                 max_iterations: 5000,
             }),
             shear_rate_invariant: ShearRateInvariant::default(),
+            smagorinsky: None,
         }
     }
 }
@@ -209,7 +213,7 @@ impl<const D: usize> Simulation<D> {
                     .map(Material::max_kinematic_viscosity_m2_per_s)
                     .fold(0.0, f64::max);
                 let limit = ExplicitViscosity::time_step_limit(config.kernel.spacing_m, nu);
-                if limit >= config.max_time_step_s {
+                if limit >= config.max_time_step_s && config.smagorinsky.is_none() {
                     ViscosityScheme::Explicit
                 } else {
                     ViscosityScheme::Implicit(solver)
@@ -342,7 +346,12 @@ impl<const D: usize> Simulation<D> {
         acc.resize(self.particles.len(), Vect::<D>::zeros());
         self.set_body_velocities();
         let ctx = context(&self.config, &self.materials, &self.neighbours, dt);
-        update_viscosity(&ctx, &mut self.particles, self.config.shear_rate_invariant);
+        update_viscosity(
+            &ctx,
+            &mut self.particles,
+            self.config.shear_rate_invariant,
+            self.config.smagorinsky,
+        );
         for term in &self.explicit {
             term.accelerate(&ctx, &self.particles, &mut acc);
         }
@@ -439,19 +448,37 @@ impl<const D: usize> Simulation<D> {
             let row = n.row(l0);
             let row_volume = row.len() as f64 * volume;
             let carried = n.body.map(|b| &self.bodies[b]);
-            // A row goes out only into free space: emitting onto a particle would put two
-            // particles at a point (an unbounded number density). The volume waits instead.
-            let p = &self.particles;
-            let clear = 0.9 * l0;
-            let blocked = row.iter().any(|x| {
-                p.position
-                    .par_iter()
-                    .any(|y| (y - x).norm_squared() < clear * clear)
-            });
-            if blocked {
+            if n.pending_m3 < row_volume {
                 continue;
             }
-            if n.pending_m3 >= row_volume {
+            // Emitting onto a particle would put two particles at a point (an unbounded
+            // number density). Fluid in the way is pushed ahead along the jet, to 0.9 l0 in
+            // front of the row, as the jet itself would push it; a wall in the way makes the
+            // volume wait.
+            let clear = 0.9 * l0;
+            let p = &mut self.particles;
+            let dir = n.direction;
+            let walled = row.iter().any(|x| {
+                (0..p.len()).into_par_iter().any(|j| {
+                    p.kind[j] != Kind::Fluid && (p.position[j] - x).norm_squared() < clear * clear
+                })
+            });
+            if walled {
+                continue;
+            }
+            for x in &row {
+                p.position
+                    .par_iter_mut()
+                    .zip(p.kind.par_iter())
+                    .for_each(|(y, k)| {
+                        let d = *y - x;
+                        if *k == Kind::Fluid && d.norm_squared() < clear * clear {
+                            let along = d.dot(&dir);
+                            *y += dir * (clear - along.min(clear));
+                        }
+                    });
+            }
+            {
                 for x in &row {
                     let mut u = n.direction * n.speed_m_per_s;
                     if let Some(b) = carried {

@@ -86,12 +86,17 @@ fn pair_viscosity<const D: usize>(p: &Particles<D>, i: usize, j: usize) -> f64 {
 /// The velocity gradient is the MPS gradient with the corrective matrix of Randles &
 /// Libersky (1996) (exact for linear fields on any neighbour arrangement),
 /// ∇u_i = [Σ_j (u_j − u_i) r_ijᵀ w/r²] [Σ_j r_ij r_ijᵀ w/r²]⁻¹, with the Morris wall velocity;
-/// D = (∇u + ∇uᵀ)/2 and γ̇ = `invariant`(D). Newtonian materials skip the gradient.
+/// D = (∇u + ∇uᵀ)/2 and γ̇ = `invariant`(D). Newtonian materials skip the gradient unless
+/// `smagorinsky` asks for the sub-particle-scale eddy viscosity of Gotoh, Shibahara & Sakai
+/// (2001, Coastal Eng. J. 43(1), 1–35), ρ (C_s l0)² √(2 D:D), which is added to every fluid
+/// particle's viscosity.
 pub fn update_viscosity<const D: usize>(
     ctx: &Context<D>,
     p: &mut Particles<D>,
     invariant: ShearRateInvariant,
+    smagorinsky: Option<f64>,
 ) {
+    let eddy = smagorinsky.map(|c| (c * ctx.kernel.spacing_m).powi(2));
     let re = ctx.kernel.re_n;
     let mut rates = std::mem::take(&mut p.shear_rate_per_s);
     let mut etas = std::mem::take(&mut p.viscosity_pa_s);
@@ -103,7 +108,8 @@ pub fn update_viscosity<const D: usize>(
         .with_min_len(CHUNK)
         .for_each(|(i, (rate, eta))| {
             let law = &ctx.materials[pp.material[i] as usize].rheology;
-            if pp.kind[i] != Kind::Fluid || law.critical_shear_rate_per_s().is_none() {
+            let newtonian = law.critical_shear_rate_per_s().is_none();
+            if pp.kind[i] != Kind::Fluid || (newtonian && eddy.is_none()) {
                 *rate = 0.0;
                 *eta = law.apparent_viscosity_pa_s(0.0);
                 return;
@@ -127,8 +133,11 @@ pub fn update_viscosity<const D: usize>(
                 .try_inverse()
                 .map_or(SMatrix::<f64, D, D>::zeros(), |c| g * c);
             let d = (grad + grad.transpose()) * 0.5;
-            *rate = invariant.of(&d);
+            *rate = if newtonian { 0.0 } else { invariant.of(&d) };
             *eta = law.apparent_viscosity_pa_s(*rate);
+            if let Some(l2) = eddy {
+                *eta += ctx.density(pp, i) * l2 * (2.0 * d.norm_squared()).sqrt();
+            }
         });
     p.shear_rate_per_s = rates;
     p.viscosity_pa_s = etas;
