@@ -51,6 +51,8 @@ struct RawCase {
     regions: Spanned<Vec<Spanned<RawRegion>>>,
     #[serde(rename = "nozzle", default)]
     nozzles: Vec<Spanned<RawNozzle>>,
+    #[serde(rename = "body", default)]
+    bodies: Vec<Spanned<RawBody>>,
 }
 
 #[derive(Deserialize, Debug)]
@@ -127,6 +129,7 @@ struct RawRegion {
     radius: Option<Q>,
     height: Option<Q>,
     open_top: Option<bool>,
+    body: Option<Spanned<String>>,
 }
 
 /// The geometry of a region, in SI units.
@@ -161,6 +164,28 @@ pub struct Region {
     pub shape: RegionShape,
     /// Index into [`Case::materials`].
     pub material: usize,
+    /// Index into [`Case::bodies`] for a wall that moves.
+    pub body: Option<usize>,
+}
+
+/// A rigid body: walls that move with a constant velocity and turn about a vertical axis
+/// (in 2D, about the axis normal to the plane).
+#[derive(Clone, Debug, PartialEq)]
+pub struct BodySpec {
+    pub name: String,
+    /// A point of the rotation axis at t = 0.
+    pub centre_m: Vec<f64>,
+    pub velocity_m_per_s: Vec<f64>,
+    pub angular_velocity_rad_per_s: f64,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+struct RawBody {
+    name: Spanned<String>,
+    centre: Spanned<Vec<Quantity>>,
+    velocity: Option<Spanned<Vec<Quantity>>>,
+    rotation: Option<Q>,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -254,6 +279,7 @@ pub struct Case {
     pub materials: Vec<MaterialSpec>,
     pub regions: Vec<Region>,
     pub nozzles: Vec<NozzleSpec>,
+    pub bodies: Vec<BodySpec>,
     /// Legal but doubtful settings, for the user to read (the CLI prints them).
     pub warnings: Vec<String>,
 }
@@ -634,20 +660,55 @@ impl Case {
         for (name, m) in &raw.materials {
             materials.push(read_material(&c, name, m)?);
         }
+        let mut bodies: Vec<BodySpec> = Vec::new();
+        for (k, b) in raw.bodies.iter().enumerate() {
+            let key = |f: &str| format!("body[{k}].{f}");
+            let r = b.get_ref();
+            if bodies.iter().any(|o| &o.name == r.name.get_ref()) {
+                return c.err(&key("name"), r.name.span(), "names a body twice");
+            }
+            bodies.push(BodySpec {
+                name: r.name.get_ref().clone(),
+                centre_m: c.vector(&key("centre"), &r.centre, dimension, Dimension::Length)?,
+                velocity_m_per_s: match &r.velocity {
+                    Some(v) => c.vector(&key("velocity"), v, dimension, Dimension::Velocity)?,
+                    None => vec![0.0; dimension],
+                },
+                angular_velocity_rad_per_s: match &r.rotation {
+                    Some(q) => c.q(&key("rotation"), q, Dimension::AngularVelocity)?,
+                    None => 0.0,
+                },
+            });
+        }
+        let body_index = |key: &str, name: &Option<Spanned<String>>| match name {
+            None => Ok(None),
+            Some(n) => match bodies.iter().position(|b| &b.name == n.get_ref()) {
+                Some(i) => Ok(Some(i)),
+                None => c.err(
+                    key,
+                    n.span(),
+                    format!("no [[body]] is named \"{}\"", n.get_ref()),
+                ),
+            },
+        };
         let mut regions = Vec::new();
         for (k, r) in raw.regions.get_ref().iter().enumerate() {
-            regions.push(read_region(&c, k, r, dimension, &mut materials)?);
+            let mut region = read_region(&c, k, r, dimension, &mut materials)?;
+            region.body = body_index(&format!("region[{k}].body"), &r.get_ref().body)?;
+            if region.body.is_some() && region.kind == RegionKind::Fluid {
+                return c.err(
+                    &format!("region[{k}].body"),
+                    r.span(),
+                    "only a wall region can belong to a body",
+                );
+            }
+            regions.push(region);
         }
         let mut nozzles = Vec::new();
         for (k, r) in raw.nozzles.iter().enumerate() {
-            nozzles.push(read_nozzle(
-                &c,
-                k,
-                r,
-                dimension,
-                end_time_s,
-                &mut materials,
-            )?);
+            let mut n = read_nozzle(&c, k, r, dimension, end_time_s, &mut materials)?;
+            n.body = body_index(&format!("nozzle[{k}].body"), &r.get_ref().body)?;
+            nozzles.push(n);
         }
         if !regions.iter().any(|r| r.kind == RegionKind::Fluid) && nozzles.is_empty() {
             return c.err(
@@ -704,6 +765,7 @@ impl Case {
             materials,
             regions,
             nozzles,
+            bodies,
         })
     }
 }
@@ -856,6 +918,8 @@ pub struct NozzleSpec {
     pub flow_m3_per_s: f64,
     pub start_s: f64,
     pub end_s: f64,
+    /// Index into [`Case::bodies`] of the body it is mounted on.
+    pub body: Option<usize>,
 }
 
 #[derive(Deserialize, Debug)]
@@ -870,6 +934,7 @@ struct RawNozzle {
     flow: Option<Q>,
     start: Option<Q>,
     end: Option<Q>,
+    body: Option<Spanned<String>>,
 }
 
 fn read_nozzle(
@@ -938,6 +1003,7 @@ fn read_nozzle(
         flow_m3_per_s,
         start_s,
         end_s,
+        body: None,
     })
 }
 
@@ -1036,6 +1102,7 @@ fn read_region(
         kind,
         shape,
         material,
+        body: None,
     })
 }
 

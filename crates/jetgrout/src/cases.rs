@@ -31,6 +31,10 @@ pub const CASES: &[(&str, &str)] = &[
     ),
     ("jet-in-air", include_str!("../../../cases/jet-in-air.toml")),
     ("free-jet", include_str!("../../../cases/free-jet.toml")),
+    (
+        "rotating-nozzle",
+        include_str!("../../../cases/rotating-nozzle.toml"),
+    ),
 ];
 
 /// The case `jetgrout run` runs without arguments.

@@ -3,7 +3,7 @@
 //! and `summary.json`.
 
 use crate::case::{Case, RegionKind, RegionShape};
-use mps::bodies::Nozzle;
+use mps::bodies::{Body, Nozzle};
 use mps::geometry::{self, GeometryError, Region, Role, Shape};
 use mps::io::{Frame, csv, vtu};
 use mps::terms::collision::Collision;
@@ -97,7 +97,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Simulation<D>, RunError> {
                 Role::Wall
             },
             material: r.material as u16,
-            body: mps::NO_BODY,
+            body: r.body.map_or(mps::NO_BODY, |b| b as u16),
         })
         .collect();
     let estimate = geometry::estimate_count(&domain, case.spacing_m, kernel.re_max(), &regions);
@@ -167,12 +167,23 @@ pub fn build<const D: usize>(case: &Case) -> Result<Simulation<D>, RunError> {
         })
         .collect();
     let mut sim = Simulation::new(config, particles, materials);
+    sim.set_bodies(
+        case.bodies
+            .iter()
+            .map(|b| {
+                let mut body = Body::new(b.name.clone(), vect(&b.centre_m));
+                body.velocity_m_per_s = vect(&b.velocity_m_per_s);
+                body.angular_velocity_rad_per_s = b.angular_velocity_rad_per_s;
+                body
+            })
+            .collect(),
+    );
     sim.nozzles = case
         .nozzles
         .iter()
         .map(|n| Nozzle {
             material: n.material as u16,
-            body: None,
+            body: n.body,
             position_m: vect(&n.position_m),
             direction: vect(&n.direction),
             speed_m_per_s: n.speed_m_per_s,

@@ -138,3 +138,46 @@ fn free_jet_into_water_centreline_decay() {
         100.0 * worst
     );
 }
+
+/// A nozzle on a rod turning at 20 rpm (the embedded `rotating-nozzle` case, a top view
+/// without gravity): each particle leaves with v along the turned nozzle plus the rod's
+/// velocity ω × r there, then flies straight. From its velocity's angle the emission time
+/// follows, and with it where the particle must be; all must be within one spacing of that.
+#[test]
+fn nozzle_on_a_rotating_rod_turns_with_it() {
+    let c = case("rotating-nozzle");
+    let (v, r) = (c.nozzles[0].speed_m_per_s, c.nozzles[0].position_m[0]);
+    let omega = c.bodies[0].angular_velocity_rad_per_s;
+    let l0 = c.spacing_m;
+    let mut sim = build::<2>(&c).unwrap();
+    let t = c.end_time_s;
+    run_to(&mut sim, t, |_| {});
+    let p = &sim.particles;
+    let lead = (omega * r).atan2(v);
+    let (mut worst, mut speed_error, mut count): (f64, f64, usize) = (0.0, 0.0, 0);
+    for i in (0..p.len()).filter(|&i| p.kind[i] == Kind::Fluid) {
+        let u = p.velocity[i];
+        let te = (u[1].atan2(u[0]) - lead) / omega;
+        let (s, co) = (omega * te).sin_cos();
+        let predicted = [r * co + u[0] * (t - te), r * s + u[1] * (t - te)];
+        let miss = ((p.position[i][0] - predicted[0]).powi(2)
+            + (p.position[i][1] - predicted[1]).powi(2))
+        .sqrt();
+        worst = worst.max(miss / l0);
+        speed_error =
+            speed_error.max((u.norm() / (v * v + (omega * r).powi(2)).sqrt() - 1.0).abs());
+        count += 1;
+    }
+    println!(
+        "rotating nozzle: {} particles in flight ({} emitted), largest miss {worst:.3} l0, largest speed error {:.2e}",
+        count,
+        sim.emitted(),
+        speed_error
+    );
+    assert!(count > 300);
+    assert!(speed_error < 1e-3, "speed off by {speed_error:.2e}");
+    assert!(
+        worst < 1.0,
+        "a particle is {worst:.2} l0 from its straight path"
+    );
+}
