@@ -53,6 +53,8 @@ struct RawCase {
     nozzles: Vec<Spanned<RawNozzle>>,
     #[serde(rename = "body", default)]
     bodies: Vec<Spanned<RawBody>>,
+    #[serde(rename = "stage", default)]
+    stages: Vec<Spanned<RawStage>>,
 }
 
 #[derive(Deserialize, Debug)]
@@ -179,6 +181,43 @@ pub struct BodySpec {
     pub angular_velocity_rad_per_s: f64,
 }
 
+/// One stage of the process schedule (Table 1): for `duration_s`, the body moves along the
+/// vertical axis at `vertical_speed_m_per_s` (negative: boring down) and turns at
+/// `angular_velocity_rad_per_s`, and its nozzles spray `spray` (or nothing).
+#[derive(Clone, Debug, PartialEq)]
+pub struct StageSpec {
+    pub name: String,
+    pub duration_s: f64,
+    /// Index into [`Case::bodies`].
+    pub body: usize,
+    pub vertical_speed_m_per_s: f64,
+    pub angular_velocity_rad_per_s: f64,
+    pub spray: Option<SpraySpec>,
+}
+
+/// What a stage's nozzles spray: material, jet speed (from the pressure, Eq. 1) and flow.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SpraySpec {
+    /// Index into [`Case::materials`].
+    pub material: usize,
+    pub speed_m_per_s: f64,
+    /// Total flow, shared equally by the body's nozzles.
+    pub flow_m3_per_s: f64,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+struct RawStage {
+    name: Option<String>,
+    duration: Q,
+    body: Spanned<String>,
+    vertical_speed: Option<Q>,
+    rotation: Option<Q>,
+    material: Option<Spanned<String>>,
+    pressure: Option<Q>,
+    flow: Option<Q>,
+}
+
 #[derive(Deserialize, Debug)]
 #[serde(deny_unknown_fields)]
 struct RawBody {
@@ -280,6 +319,9 @@ pub struct Case {
     pub regions: Vec<Region>,
     pub nozzles: Vec<NozzleSpec>,
     pub bodies: Vec<BodySpec>,
+    /// The process schedule, in order; empty: bodies keep their own motion, nozzles their
+    /// own `start`/`end`.
+    pub stages: Vec<StageSpec>,
     /// Legal but doubtful settings, for the user to read (the CLI prints them).
     pub warnings: Vec<String>,
 }
@@ -710,6 +752,53 @@ impl Case {
             n.body = body_index(&format!("nozzle[{k}].body"), &r.get_ref().body)?;
             nozzles.push(n);
         }
+        let mut stages = Vec::new();
+        for (k, st) in raw.stages.iter().enumerate() {
+            let key = |f: &str| format!("stage[{k}].{f}");
+            let r = st.get_ref();
+            let body = body_index(&key("body"), &Some(r.body.clone()))?.expect("named");
+            let spray = match (&r.material, &r.pressure, &r.flow) {
+                (None, None, None) => None,
+                (Some(m), Some(p), Some(q)) => {
+                    let material = material_index(&c, &key("material"), m, &mut materials)?;
+                    let rho = materials[material].density_kg_per_m3;
+                    let pressure = c.positive(&key("pressure"), p, Dimension::Pressure)?;
+                    Some(SpraySpec {
+                        material,
+                        speed_m_per_s: (2.0 * pressure / rho).sqrt(),
+                        flow_m3_per_s: c.positive(&key("flow"), q, Dimension::FlowRate)?,
+                    })
+                }
+                _ => {
+                    return c.err(
+                        &key("material"),
+                        st.span(),
+                        "a spraying stage needs material, pressure and flow (a dry stage none)",
+                    );
+                }
+            };
+            if spray.is_some() && !nozzles.iter().any(|n| n.body == Some(body)) {
+                return c.err(
+                    &key("body"),
+                    r.body.span(),
+                    format!("body \"{}\" has no nozzle to spray from", r.body.get_ref()),
+                );
+            }
+            stages.push(StageSpec {
+                name: r.name.clone().unwrap_or_else(|| format!("stage {k}")),
+                duration_s: c.positive(&key("duration"), &r.duration, Dimension::Time)?,
+                body,
+                vertical_speed_m_per_s: match &r.vertical_speed {
+                    Some(q) => c.q(&key("vertical_speed"), q, Dimension::Velocity)?,
+                    None => 0.0,
+                },
+                angular_velocity_rad_per_s: match &r.rotation {
+                    Some(q) => c.q(&key("rotation"), q, Dimension::AngularVelocity)?,
+                    None => 0.0,
+                },
+                spray,
+            });
+        }
         if !regions.iter().any(|r| r.kind == RegionKind::Fluid) && nozzles.is_empty() {
             return c.err(
                 "region",
@@ -766,6 +855,7 @@ impl Case {
             regions,
             nozzles,
             bodies,
+            stages,
         })
     }
 }

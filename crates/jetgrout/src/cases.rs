@@ -35,6 +35,7 @@ pub const CASES: &[(&str, &str)] = &[
         "rotating-nozzle",
         include_str!("../../../cases/rotating-nozzle.toml"),
     ),
+    ("process-2d", include_str!("../../../cases/process-2d.toml")),
 ];
 
 /// The case `jetgrout run` runs without arguments.

@@ -214,6 +214,49 @@ fn describe(s: &RegionShape) -> String {
     }
 }
 
+/// Sets the motion of the scheduled bodies and the spray of their nozzles for time `t`
+/// (after the last stage they stop and their nozzles close); returns the end of the current
+/// stage (infinite without one).
+pub fn apply_stage<const D: usize>(case: &Case, sim: &mut Simulation<D>, t: f64) -> f64 {
+    let eps = 1e-9;
+    let mut start = 0.0;
+    let mut current = None;
+    for st in &case.stages {
+        if current.is_none() && t < start + st.duration_s - eps {
+            current = Some((st, start + st.duration_s));
+        }
+        start += st.duration_s;
+    }
+    for st in &case.stages {
+        let b = &mut sim.bodies[st.body];
+        b.velocity_m_per_s = Vect::<D>::zeros();
+        b.angular_velocity_rad_per_s = 0.0;
+        for n in sim.nozzles.iter_mut().filter(|n| n.body == Some(st.body)) {
+            n.active = false;
+        }
+    }
+    let Some((st, end)) = current else {
+        return f64::INFINITY;
+    };
+    let b = &mut sim.bodies[st.body];
+    b.velocity_m_per_s[D - 1] = st.vertical_speed_m_per_s;
+    b.angular_velocity_rad_per_s = st.angular_velocity_rad_per_s;
+    if let Some(spray) = &st.spray {
+        let count = sim
+            .nozzles
+            .iter()
+            .filter(|n| n.body == Some(st.body))
+            .count();
+        for n in sim.nozzles.iter_mut().filter(|n| n.body == Some(st.body)) {
+            n.active = true;
+            n.material = spray.material as u16;
+            n.speed_m_per_s = spray.speed_m_per_s;
+            n.flow_m3_per_s = spray.flow_m3_per_s / count as f64;
+        }
+    }
+    end
+}
+
 /// Options of a run beyond the case file.
 #[derive(Clone, Debug, Default)]
 pub struct RunOptions {
@@ -382,10 +425,11 @@ fn run_dim<const D: usize>(
         if csv_every.is_some() {
             target = target.min(next_csv);
         }
-        // Nozzles switch on and off at step boundaries.
+        // Nozzles switch on and off at step boundaries; the schedule's stages end on them.
         for (n, spec) in sim.nozzles.iter_mut().zip(&case.nozzles) {
             n.active = t >= spec.start_s && t < spec.end_s;
         }
+        target = target.min(apply_stage(case, &mut sim, t));
         let n = sim.particles.len() as f64;
         match sim.step(target - t) {
             Ok(r) => {

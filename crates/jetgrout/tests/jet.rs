@@ -5,7 +5,7 @@
 mod common;
 
 use common::{case, run_to};
-use jetgrout::run::build;
+use jetgrout::run::{apply_stage, build};
 use mps::Kind;
 
 /// Runs `jet-in-air` with nozzle diameter `d` (m); returns (emitted volume over Q t,
@@ -180,4 +180,63 @@ fn nozzle_on_a_rotating_rod_turns_with_it() {
         worst < 1.0,
         "a particle is {worst:.2} l0 from its straight path"
     );
+}
+
+/// The process schedule (the embedded `process-2d` case, Table 1's form on a small dry
+/// model): 2 s of boring at 1.5 m/min with a water jet (2 kPa → 2.0 m/s), then 3 s of lifting
+/// at 0.52 m/min with a slurry jet (6 kPa at 1500 kg/m³ → 2.83 m/s). Late in the boring the
+/// jet is water at its Bernoulli speed; half a second into the lifting the rod has moved by
+/// the stages' speeds, the jet near the nozzle is slurry near its Bernoulli speed, and the
+/// nozzle has emitted the stages' flows. (Further out the faster slurry catches up with the
+/// water and they trade momentum.)
+#[test]
+fn process_schedule_moves_the_rod_and_switches_the_spray() {
+    let c = case("process-2d");
+    let l0 = c.spacing_m;
+    let mut sim = build::<2>(&c).unwrap();
+    let rod_centre = |s: &mps::Simulation<2>| {
+        let p = &s.particles;
+        let ys: Vec<f64> = (0..p.len())
+            .filter(|&i| p.kind[i] != Kind::Fluid)
+            .map(|i| p.position[i][1])
+            .collect();
+        ys.iter().sum::<f64>() / ys.len() as f64
+    };
+    let y0 = rod_centre(&sim);
+    let advance = |sim: &mut mps::Simulation<2>, until: f64| {
+        while sim.time_s() < until - 1e-12 {
+            let t = sim.time_s();
+            let stage_end = apply_stage(&c, sim, t);
+            sim.step(stage_end.min(until) - t).unwrap();
+        }
+    };
+    // Mean horizontal speed of `material` within 0.5 m of the rod.
+    let near = |s: &mps::Simulation<2>, m: &str| -> (usize, f64) {
+        let k = c.materials.iter().position(|x| x.name == m).unwrap() as u16;
+        let p = &s.particles;
+        let v: Vec<f64> = (0..p.len())
+            .filter(|&i| p.kind[i] == Kind::Fluid && p.material[i] == k && p.position[i][0] < 0.5)
+            .map(|i| p.velocity[i][0])
+            .collect();
+        (v.len(), v.iter().sum::<f64>() / v.len().max(1) as f64)
+    };
+    advance(&mut sim, 1.9);
+    let (nw, water) = near(&sim, "water");
+    advance(&mut sim, 2.5);
+    let (ns, slurry) = near(&sim, "slurry");
+    let moved = rod_centre(&sim) - y0;
+    let expected = -1.5 / 60.0 * 2.0 + 0.52 / 60.0 * 0.5;
+    let emitted = sim.emitted() as f64 * l0 * l0 / (0.005 * 2.5);
+    println!(
+        "process: rod moved {moved:.5} m (stages: {expected:.5}); {nw} water at {water:.4} m/s (1.9 s), {ns} slurry at {slurry:.4} m/s (2.5 s); emitted {emitted:.4} of Q t"
+    );
+    assert!((moved - expected).abs() < 1e-6, "rod moved {moved}");
+    assert!(nw > 100 && (water - 2.0).abs() < 1e-3, "water {water}");
+    // The slurry (0.28 Pa·s) runs 2.1 % under its Bernoulli speed: next to the rod it is
+    // dragged by the no-slip wall (ν t/l0² ≈ 0.03 over the first millisecond).
+    assert!(
+        ns > 100 && (slurry / 8f64.sqrt() - 1.0).abs() < 0.03,
+        "slurry {slurry}"
+    );
+    assert!((emitted - 1.0).abs() < 0.01, "emitted {emitted}");
 }

@@ -378,6 +378,10 @@ impl<const D: usize> Simulation<D> {
             }
         }
         let bodies = &self.bodies;
+        let centres: Vec<Vect<D>> = bodies
+            .iter()
+            .map(|b| b.centre_m + b.velocity_m_per_s * dt)
+            .collect();
         for n in self.nozzles.iter_mut() {
             if let Some(b) = n.body {
                 let tip = bodies[b].displace(&(n.position_m + n.direction), dt);
@@ -396,6 +400,11 @@ impl<const D: usize> Simulation<D> {
                     *x = bodies[*b as usize].displace(x, dt);
                 }
             });
+
+        // The rotation axes move with their bodies.
+        for (b, c) in self.bodies.iter_mut().zip(centres) {
+            b.centre_m = c;
+        }
 
         // 2. Collisions, 3. number density and free surface, 4. pressure.
         rebuilds += self.ensure_neighbours();
