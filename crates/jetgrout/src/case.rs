@@ -1347,6 +1347,27 @@ max = ["250 mm", "0.5 m"]
             nozzle.replace("[3, 4]", "[0, 0]")
         ));
         assert!(e.contains("nozzle[0].direction"), "{e}");
+        let e = error_of(&format!("{GOOD}{nozzle}speed = 3\nbody = \"rod\"\n"));
+        assert!(e.contains("no [[body]] is named \"rod\""), "{e}");
+        let rod = "\n[[body]]\nname = \"rod\"\ncentre = [0.1, 0.2]\nrotation = \"20 rpm\"\n";
+        let on_rod = format!("{rod}{nozzle}speed = 3\nbody = \"rod\"\n");
+        let c = Case::from_toml(&format!("{GOOD}{on_rod}"), "c").unwrap();
+        assert_eq!(c.nozzles[0].body, Some(0));
+        assert!((c.bodies[0].angular_velocity_rad_per_s - 2.094_395_1).abs() < 1e-6);
+        let stage = "\n[[stage]]\nbody = \"rod\"\nduration = \"20 s\"\nvertical_speed = \"-1.5 m/min\"\nmaterial = \"water\"\npressure = \"9.4 MPa\"\n";
+        let e = error_of(&format!("{GOOD}{on_rod}{stage}"));
+        assert!(
+            e.contains("stage[0].material") && e.contains("material, pressure and flow"),
+            "{e}"
+        );
+        let c =
+            Case::from_toml(&format!("{GOOD}{on_rod}{stage}flow = \"80 L/min\"\n"), "c").unwrap();
+        let st = &c.stages[0];
+        assert!((st.vertical_speed_m_per_s + 0.025).abs() < 1e-12);
+        // Table 1, boring: 9.4 MPa water → 137.1 m/s (Eq. 1).
+        assert!((st.spray.as_ref().unwrap().speed_m_per_s - 137.113).abs() < 1e-3);
+        let e = error_of(&format!("{GOOD}{rod}{stage}flow = \"80 L/min\"\n"));
+        assert!(e.contains("has no nozzle to spray from"), "{e}");
     }
 
     #[test]
