@@ -86,6 +86,29 @@ fn spray_json_reproduces_table_1() {
     assert!(v["column_diameter_m"].as_f64().unwrap() > 0.5);
 }
 
+/// `demo process-2d` ends with the rod where its stages put it and reports its load.
+#[test]
+fn process_demo_reports_the_rod() {
+    let dir = std::env::temp_dir().join(format!("jetgrout-cli-process-{}", std::process::id()));
+    let o = jetgrout(&[
+        "demo",
+        "process-2d",
+        "--out",
+        dir.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(dir.join("summary.json")).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let rod = &v["bodies"][0];
+    assert_eq!(rod["name"], "rod");
+    // 0.5 m − 2 s × 1.5 m/min + 3 s × 0.52 m/min.
+    let y = rod["centre_m"][1].as_f64().unwrap();
+    assert!((y - 0.476).abs() < 1e-9, "{y}");
+    assert!(rod["force_n"][0].as_f64().unwrap().is_finite());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 #[test]
 fn bad_values_give_one_message_and_exit_code_2() {
     for (args, expected) in [

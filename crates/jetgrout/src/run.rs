@@ -303,6 +303,19 @@ pub struct Summary {
     pub threads: usize,
     pub vtk_frames: usize,
     pub csv_frames: usize,
+    /// The force of the fluid on each body in the last step.
+    pub bodies: Vec<BodyLoad>,
+}
+
+/// The load on one body at the end of a run (N in 3D, N/m in 2D).
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct BodyLoad {
+    pub name: String,
+    pub force_n: Vec<f64>,
+    pub pressure_force_n: Vec<f64>,
+    pub viscous_force_n: Vec<f64>,
+    /// Where its rotation axis is at the end.
+    pub centre_m: Vec<f64>,
 }
 
 /// Runs a case to its end time, writing every output into `opts.out_dir`.
@@ -501,6 +514,17 @@ fn run_dim<const D: usize>(
         threads: rayon::current_num_threads(),
         vtk_frames: out.vtk.len(),
         csv_frames: out.csv,
+        bodies: sim
+            .bodies
+            .iter()
+            .map(|b| BodyLoad {
+                name: b.name.clone(),
+                force_n: b.force_n().iter().copied().collect(),
+                pressure_force_n: b.pressure_force_n.iter().copied().collect(),
+                viscous_force_n: b.viscous_force_n.iter().copied().collect(),
+                centre_m: b.centre_m.iter().copied().collect(),
+            })
+            .collect(),
     };
     let path = opts.out_dir.join("summary.json");
     let json = serde_json::to_string_pretty(&summary).map_err(|e| RunError::Output {
