@@ -162,16 +162,7 @@ impl<const D: usize> Loads<D> {
         self.slots.resize(particles * bodies, Vect::<D>::zeros());
     }
 
-    pub fn bodies(&self) -> usize {
-        self.bodies
-    }
-
-    /// The slots of every particle in turn (`bodies` entries each); empty without bodies.
-    pub fn per_particle(&mut self) -> std::slice::ChunksMut<'_, Vect<D>> {
-        self.slots.chunks_mut(self.bodies.max(1))
-    }
-
-    /// The parallel version of [`Loads::per_particle`].
+    /// The slots of every particle in turn (`bodies` entries each), in parallel.
     pub fn par_per_particle(&mut self) -> rayon::slice::ChunksMut<'_, Vect<D>> {
         use rayon::prelude::*;
         self.slots.par_chunks_mut(self.bodies.max(1))
@@ -190,6 +181,7 @@ impl<const D: usize> Loads<D> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use rayon::prelude::*;
 
     #[test]
     fn rotation_is_exact_and_velocity_is_tangential() {
@@ -227,10 +219,10 @@ mod tests {
     fn loads_sum_per_body() {
         let mut l = Loads::<2>::default();
         l.reset(3, 2);
-        for (i, s) in l.per_particle().enumerate() {
+        l.par_per_particle().enumerate().for_each(|(i, s)| {
             s[0] = Vect::<2>::new(i as f64, 0.0);
             s[1] = Vect::<2>::new(0.0, 1.0);
-        }
+        });
         assert_eq!(l.total(0), Vect::<2>::new(3.0, 0.0));
         assert_eq!(l.total(1), Vect::<2>::new(0.0, 3.0));
     }

@@ -9,10 +9,12 @@ pub mod shifting;
 pub mod surface_tension;
 pub mod viscosity;
 
+use crate::bodies::{Loads, NO_BODY};
 use crate::domain::Domain;
 use crate::kernel::Kernel;
 use crate::material::Material;
-use crate::neighbours::Neighbours;
+use crate::neighbours::{CHUNK, Neighbours};
+use crate::operators::for_each_within;
 use crate::particles::{Kind, Particles};
 use crate::vector::Vect;
 
@@ -64,4 +66,43 @@ pub trait ExplicitTerm<const D: usize>: Send + Sync {
     fn max_time_step(&self, _ctx: &Context<D>, _p: &Particles<D>) -> Option<f64> {
         None
     }
+}
+
+/// Fills `loads` with the force of the fluid on each moving body: for every fluid particle
+/// `i`, `pair(i)` gives the force on the body of each neighbour `j` within `re` that belongs
+/// to one, from `(j, r_ij, |r_ij|², w_ij)`.
+pub(crate) fn gather_body_loads<const D: usize, F, G>(
+    ctx: &Context<D>,
+    p: &Particles<D>,
+    re: f64,
+    loads: &mut Loads<D>,
+    pair: F,
+) where
+    F: Fn(usize) -> G + Sync,
+    G: FnMut(usize, Vect<D>, f64, f64) -> Vect<D>,
+{
+    use rayon::prelude::*;
+    loads
+        .par_per_particle()
+        .enumerate()
+        .with_min_len(CHUNK)
+        .for_each(|(i, slot)| {
+            if p.kind[i] != Kind::Fluid {
+                return;
+            }
+            let mut force = pair(i);
+            for_each_within(
+                ctx.domain,
+                ctx.neighbours,
+                &p.position,
+                i,
+                re,
+                |j, r, r2, w| {
+                    let b = p.body[j];
+                    if b != NO_BODY {
+                        slot[b as usize] += force(j, r, r2, w);
+                    }
+                },
+            );
+        });
 }

@@ -39,8 +39,9 @@
 //! wall and dummy particles alike, negative values kept. With them the corrected gradient sees
 //! a linear hydrostatic field through the wall.
 
-use super::Context;
-use crate::bodies::{Loads, NO_BODY};
+use super::viscosity::velocity_gradient;
+use super::{Context, gather_body_loads};
+use crate::bodies::Loads;
 use crate::neighbours::CHUNK;
 use crate::operators::{divergence, for_each_within};
 use crate::particles::{Kind, Particles};
@@ -117,9 +118,8 @@ pub struct PressureSolver {
     solution: Vec<f64>,
     /// ⟨∇·u*⟩ of each unknown, for the rotational correction.
     divergence: Vec<f64>,
-    /// The field the correction takes the gradient of, per particle: the pressure, or in the
-    /// incremental scheme the increment φ.
-    field: Vec<f64>,
+    /// The increment φ of the incremental scheme, per particle.
+    increment: Vec<f64>,
 }
 
 const NO_ROW: u32 = u32::MAX;
@@ -145,8 +145,6 @@ fn normal_strain_rate<const D: usize>(
     vel: &[Vect<D>],
     i: usize,
 ) -> f64 {
-    let mut g = SMatrix::<f64, D, D>::zeros();
-    let mut m = SMatrix::<f64, D, D>::zeros();
     let mut inward = Vect::<D>::zeros();
     for_each_within(
         ctx.domain,
@@ -154,17 +152,12 @@ fn normal_strain_rate<const D: usize>(
         pos,
         i,
         ctx.kernel.re_n,
-        |j, r, r2, w| {
-            g += (vel[j] - vel[i]) * r.transpose() * (w / r2);
-            m += r * r.transpose() * (w / r2);
-            inward += r * (w / r2.sqrt());
-        },
+        |_, r, r2, w| inward += r * (w / r2.sqrt()),
     );
-    let Some(c) = m.try_inverse() else { return 0.0 };
     if inward.norm() == 0.0 {
         return 0.0;
     }
-    let grad = g * c;
+    let grad = velocity_gradient(ctx, pos, vel, i, |_| 1.0);
     let d = (grad + grad.transpose()) * 0.5;
     let n = -inward.normalize();
     (n.transpose() * d * n)[0]
@@ -211,11 +204,11 @@ impl PressureSolver {
             if r == NO_ROW { 0.0 } else { sol[r as usize] }
         };
         if s.incremental {
-            self.field.clear();
-            self.field
+            self.increment.clear();
+            self.increment
                 .par_extend((0..p.len()).into_par_iter().with_min_len(CHUNK).map(value));
         }
-        let field = &self.field;
+        let increment = &self.increment;
         let (kind, eta) = (&p.kind, &p.viscosity_pa_s);
         let (surf, pos, vel) = (&p.free_surface, &p.position, &p.velocity);
         p.pressure
@@ -234,9 +227,9 @@ impl PressureSolver {
                         0.0
                     }
                 } else if kind[i] == Kind::Fluid {
-                    *pi + field[i] - eta[i] * div[r as usize]
+                    *pi + increment[i] - eta[i] * div[r as usize]
                 } else {
-                    *pi + field[i]
+                    *pi + increment[i]
                 };
                 if s.clamp_negative && *pi < 0.0 {
                     *pi = 0.0;
@@ -245,16 +238,11 @@ impl PressureSolver {
         if s.wall_pressure == WallPressure::Extrapolated {
             self.extrapolate_walls(ctx, p);
         }
-        if !s.incremental {
-            self.field.clear();
-            self.field.extend_from_slice(&p.pressure);
-        }
         stats
     }
 
     /// The first half of the incremental scheme, before the viscous solve: adds the
-    /// acceleration −⟨∇p⟩/ρ of the last step's pressure to `acc` (and its force to the bodies'
-    /// loads). With it the viscous step sees the pressure that balances the viscous stresses;
+    /// acceleration −⟨∇p⟩/ρ of the last step's pressure to `acc`. With it the viscous step sees the pressure that balances the viscous stresses;
     /// the PPE then solves for the increment, and the rotational term −η ∇·u* carries the
     /// viscous part of the pressure over (Timmermans, Minev & van de Vosse 1996, Int. J. Numer.
     /// Meth. Fluids 22, 673–688; Guermond, Minev & Shen 2006, Comput. Methods Appl. Mech.
@@ -273,31 +261,10 @@ impl PressureSolver {
     /// only differences), so its pair terms would miss a uniform pressure's load; this form
     /// gives p·A for a uniform p on a flat lattice wall.
     pub fn body_loads<const D: usize>(ctx: &Context<D>, p: &Particles<D>, loads: &mut Loads<D>) {
-        let re = ctx.kernel.re_n;
         let coef = ctx.kernel.gradient_coefficient() * ctx.kernel.spacing_m.powi(D as i32);
-        loads
-            .par_per_particle()
-            .enumerate()
-            .with_min_len(CHUNK)
-            .for_each(|(i, slot)| {
-                if p.kind[i] != Kind::Fluid {
-                    return;
-                }
-                for_each_within(
-                    ctx.domain,
-                    ctx.neighbours,
-                    &p.position,
-                    i,
-                    re,
-                    |j, r, r2, w| {
-                        let b = p.body[j];
-                        if b != NO_BODY {
-                            slot[b as usize] +=
-                                r * ((p.pressure[i] + p.pressure[j]) * coef * w / r2);
-                        }
-                    },
-                );
-            });
+        gather_body_loads(ctx, p, ctx.kernel.re_n, loads, |i| {
+            move |j, r: Vect<D>, r2, w| r * ((p.pressure[i] + p.pressure[j]) * coef * w / r2)
+        });
     }
 
     /// Adami et al. (2012) wall pressures for every wall and dummy particle.
@@ -416,7 +383,13 @@ impl PressureSolver {
     ) {
         dv.clear();
         dv.resize(p.len(), Vect::<D>::zeros());
-        self.accelerate(ctx, p, &self.field, dv, ctx.dt);
+        // The classic scheme corrects with the pressure itself, the incremental one with φ.
+        let field = if self.settings.incremental {
+            &self.increment
+        } else {
+            &p.pressure
+        };
+        self.accelerate(ctx, p, field, dv, ctx.dt);
         p.kick(dv, ctx.dt);
     }
 

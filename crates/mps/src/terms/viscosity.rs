@@ -15,8 +15,8 @@
 //! factor instead, at 1.5, which on this lattice leaves a 6 % error in the Poiseuille
 //! profile). Walls simply at rest let the flow slip by about 0.7 l0 (a 14.6 % error).
 
-use super::{Context, ExplicitTerm};
-use crate::bodies::{Loads, NO_BODY};
+use super::{Context, ExplicitTerm, gather_body_loads};
+use crate::bodies::Loads;
 use crate::neighbours::CHUNK;
 use crate::operators::for_each_within;
 use crate::particles::{Kind, Particles};
@@ -81,6 +81,35 @@ fn pair_viscosity<const D: usize>(p: &Particles<D>, i: usize, j: usize) -> f64 {
     }
 }
 
+/// The corrected velocity gradient at particle `i`, ∇u_i = [Σ_j f_j (u_j − u_i) r_ijᵀ w/r²]
+/// [Σ_j r_ij r_ijᵀ w/r²]⁻¹ over neighbours within re_n (Randles & Libersky 1996), with the
+/// velocity differences scaled by `factor(j)` (the Morris wall factor, or 1); zero on a
+/// degenerate support.
+pub(super) fn velocity_gradient<const D: usize>(
+    ctx: &Context<D>,
+    positions: &[Vect<D>],
+    velocities: &[Vect<D>],
+    i: usize,
+    factor: impl Fn(usize) -> f64,
+) -> SMatrix<f64, D, D> {
+    let mut g = SMatrix::<f64, D, D>::zeros();
+    let mut m = SMatrix::<f64, D, D>::zeros();
+    for_each_within(
+        ctx.domain,
+        ctx.neighbours,
+        positions,
+        i,
+        ctx.kernel.re_n,
+        |j, r, r2, w| {
+            let du = (velocities[i] - velocities[j]) * factor(j);
+            g -= du * r.transpose() * (w / r2);
+            m += r * r.transpose() * (w / r2);
+        },
+    );
+    m.try_inverse()
+        .map_or(SMatrix::<f64, D, D>::zeros(), |c| g * c)
+}
+
 /// Updates every fluid particle's shear rate and apparent viscosity from the velocity field.
 ///
 /// The velocity gradient is the MPS gradient with the corrective matrix of Randles &
@@ -115,23 +144,9 @@ pub fn update_viscosity<const D: usize>(
                 return;
             }
             let di = distance_to_wall(ctx, pp, i, re);
-            let mut g = SMatrix::<f64, D, D>::zeros();
-            let mut m = SMatrix::<f64, D, D>::zeros();
-            for_each_within(
-                ctx.domain,
-                ctx.neighbours,
-                &pp.position,
-                i,
-                re,
-                |j, r, r2, w| {
-                    let du = (pp.velocity[i] - pp.velocity[j]) * wall_factor(pp, j, di);
-                    g -= du * r.transpose() * (w / r2);
-                    m += r * r.transpose() * (w / r2);
-                },
-            );
-            let grad = m
-                .try_inverse()
-                .map_or(SMatrix::<f64, D, D>::zeros(), |c| g * c);
+            let grad = velocity_gradient(ctx, &pp.position, &pp.velocity, i, |j| {
+                wall_factor(pp, j, di)
+            });
             let d = (grad + grad.transpose()) * 0.5;
             *rate = if newtonian { 0.0 } else { invariant.of(&d) };
             *eta = law.apparent_viscosity_pa_s(*rate);
@@ -149,30 +164,13 @@ pub fn update_viscosity<const D: usize>(
 pub fn body_loads<const D: usize>(ctx: &Context<D>, p: &Particles<D>, loads: &mut Loads<D>) {
     let re = ctx.kernel.re_lap;
     let coef = ctx.kernel.laplacian_coefficient() * ctx.kernel.spacing_m.powi(D as i32);
-    loads
-        .par_per_particle()
-        .enumerate()
-        .with_min_len(CHUNK)
-        .for_each(|(i, slot)| {
-            if p.kind[i] != Kind::Fluid {
-                return;
-            }
-            let di = distance_to_wall(ctx, p, i, re);
-            for_each_within(
-                ctx.domain,
-                ctx.neighbours,
-                &p.position,
-                i,
-                re,
-                |j, _, _, w| {
-                    let b = p.body[j];
-                    if b != NO_BODY {
-                        let du = (p.velocity[i] - p.velocity[j]) * wall_factor(p, j, di);
-                        slot[b as usize] += du * (coef * pair_viscosity(p, i, j) * w);
-                    }
-                },
-            );
-        });
+    gather_body_loads(ctx, p, re, loads, |i| {
+        let di = distance_to_wall(ctx, p, i, re);
+        move |j, _, _, w| {
+            let du = (p.velocity[i] - p.velocity[j]) * wall_factor(p, j, di);
+            du * (coef * pair_viscosity(p, i, j) * w)
+        }
+    });
 }
 
 /// Explicit viscous acceleration from the particles' apparent viscosities.
