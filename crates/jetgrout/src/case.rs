@@ -2,6 +2,7 @@
 //! its line. See docs/case-file.md for every key.
 
 use crate::library;
+use crate::soilcrete::{ColumnSpec, Plane};
 use crate::units::{Dimension, Quantity, to_si};
 use mps::Rheology;
 use serde::Deserialize;
@@ -55,6 +56,19 @@ struct RawCase {
     bodies: Vec<Spanned<RawBody>>,
     #[serde(rename = "stage", default)]
     stages: Vec<Spanned<RawStage>>,
+    column: Option<Spanned<RawColumn>>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+struct RawColumn {
+    ground: Spanned<String>,
+    grout: Spanned<Vec<String>>,
+    body: Spanned<String>,
+    rod_radius: Q,
+    plane: Option<Spanned<String>>,
+    surface: Option<Q>,
+    mixing_distance: Option<Q>,
 }
 
 #[derive(Deserialize, Debug)]
@@ -123,8 +137,9 @@ struct RawMaterial {
 struct RawRegion {
     kind: Spanned<String>,
     shape: Option<Spanned<String>>,
-    material: Spanned<String>,
+    material: Option<Spanned<String>>,
     min: Option<Spanned<Vec<Quantity>>>,
+    centre: Option<Spanned<Vec<Quantity>>>,
     max: Option<Spanned<Vec<Quantity>>>,
     base: Option<Spanned<Vec<Quantity>>>,
     axis: Option<Spanned<Vec<f64>>>,
@@ -152,19 +167,29 @@ pub enum RegionShape {
         inner_max: Vec<f64>,
         open_top: bool,
     },
+    /// A disc in 2D, a sphere in 3D.
+    Ball {
+        centre: Vec<f64>,
+        radius_m: f64,
+    },
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum RegionKind {
     Fluid,
     Wall,
+    /// Empty space cut out of the fluid regions before it (a borehole).
+    Void,
+    /// Fluid that enters it leaves the model, counted per material (mud escaping up a
+    /// borehole that a horizontal slab does not resolve).
+    Outlet,
 }
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Region {
     pub kind: RegionKind,
     pub shape: RegionShape,
-    /// Index into [`Case::materials`].
+    /// Index into [`Case::materials`] (0 for voids and outlets, which have none).
     pub material: usize,
     /// Index into [`Case::bodies`] for a wall that moves.
     pub body: Option<usize>,
@@ -322,6 +347,8 @@ pub struct Case {
     /// The process schedule, in order; empty: bodies keep their own motion, nozzles their
     /// own `start`/`end`.
     pub stages: Vec<StageSpec>,
+    /// How to find and measure the soilcrete column (`[column]`), if the case makes one.
+    pub column: Option<ColumnSpec>,
     /// Legal but doubtful settings, for the user to read (the CLI prints them).
     pub warnings: Vec<String>,
 }
@@ -737,11 +764,12 @@ impl Case {
         for (k, r) in raw.regions.get_ref().iter().enumerate() {
             let mut region = read_region(&c, k, r, dimension, &mut materials)?;
             region.body = body_index(&format!("region[{k}].body"), &r.get_ref().body)?;
-            if region.body.is_some() && region.kind == RegionKind::Fluid {
+            if region.body.is_some() && matches!(region.kind, RegionKind::Fluid | RegionKind::Void)
+            {
                 return c.err(
                     &format!("region[{k}].body"),
                     r.span(),
-                    "only a wall region can belong to a body",
+                    "only a wall or an outlet can belong to a body",
                 );
             }
             regions.push(region);
@@ -799,6 +827,18 @@ impl Case {
                 spray,
             });
         }
+        let column = match &raw.column {
+            Some(col) => Some(read_column(
+                &c,
+                col,
+                dimension,
+                spacing_m,
+                &regions,
+                &bodies,
+                &mut materials,
+            )?),
+            None => None,
+        };
         if !regions.iter().any(|r| r.kind == RegionKind::Fluid) && nozzles.is_empty() {
             return c.err(
                 "region",
@@ -856,8 +896,101 @@ impl Case {
             nozzles,
             bodies,
             stages,
+            column,
         })
     }
+}
+
+/// The `[column]` table: which materials are ground and grout, the rod, and in 2D the plane.
+fn read_column(
+    c: &Checker,
+    col: &Spanned<RawColumn>,
+    dim: usize,
+    spacing_m: f64,
+    regions: &[Region],
+    bodies: &[BodySpec],
+    materials: &mut Vec<MaterialSpec>,
+) -> Result<ColumnSpec, CaseError> {
+    let r = col.get_ref();
+    let ground = material_index(c, "column.ground", &r.ground, materials)?;
+    let mut grout = Vec::new();
+    for g in r.grout.get_ref() {
+        let name = Spanned::new(r.grout.span(), g.clone());
+        grout.push(material_index(c, "column.grout", &name, materials)?);
+    }
+    if grout.is_empty() {
+        return c.err("column.grout", r.grout.span(), "names no material");
+    }
+    let body = match bodies.iter().position(|b| &b.name == r.body.get_ref()) {
+        Some(b) => b,
+        None => {
+            return c.err(
+                "column.body",
+                r.body.span(),
+                format!("no [[body]] is named \"{}\"", r.body.get_ref()),
+            );
+        }
+    };
+    let plane = match (dim, r.plane.as_ref().map(|p| p.get_ref().as_str())) {
+        (3, None) => Plane::Solid,
+        (2, Some("horizontal")) => Plane::Horizontal,
+        (2, Some("vertical")) => Plane::Vertical,
+        (2, None) => {
+            return c.err(
+                "column.plane",
+                col.span(),
+                "a 2D case must say whether it is a \"horizontal\" slab or a \"vertical\" section",
+            );
+        }
+        (_, Some(other)) => {
+            let span = r.plane.as_ref().map_or(col.span(), |p| p.span());
+            return c.err(
+                "column.plane",
+                span,
+                format!("\"{other}\" is not a plane here (2D: horizontal or vertical; 3D: leave it out)"),
+            );
+        }
+        _ => unreachable!("the dimension is checked to be 2 or 3"),
+    };
+    let top = dim - 1;
+    let ground_top = regions
+        .iter()
+        .filter(|g| g.kind == RegionKind::Fluid && g.material == ground)
+        .filter_map(|g| match &g.shape {
+            RegionShape::Box { max, .. } => Some(max[top]),
+            RegionShape::Cylinder {
+                base,
+                axis,
+                height_m,
+                ..
+            } => Some(base[top] + axis[top].max(0.0) * height_m),
+            _ => None,
+        })
+        .fold(f64::NEG_INFINITY, f64::max);
+    let surface_m = match (&r.surface, plane) {
+        (_, Plane::Horizontal) => f64::INFINITY,
+        (Some(q), _) => c.q("column.surface", q, Dimension::Length)?,
+        (None, _) if ground_top.is_finite() => ground_top,
+        (None, _) => {
+            return c.err(
+                "column.surface",
+                col.span(),
+                "no box or cylinder of the ground material gives the surface; set it",
+            );
+        }
+    };
+    Ok(ColumnSpec {
+        ground,
+        grout,
+        body,
+        plane,
+        surface_m,
+        rod_radius_m: c.positive("column.rod_radius", &r.rod_radius, Dimension::Length)?,
+        mixing_distance_m: match &r.mixing_distance {
+            Some(q) => c.positive("column.mixing_distance", q, Dimension::Length)?,
+            None => 1.5 * spacing_m,
+        },
+    })
 }
 
 /// A `[materials.NAME]` table: Newtonian with `viscosity`, or Bingham bi-viscosity with
@@ -1107,7 +1240,6 @@ fn read_region(
     let key = |f: &str| format!("region[{k}].{f}");
     let span = r.span();
     let r = r.get_ref();
-    let material = material_index(c, &key("material"), &r.material, materials)?;
     let need_vec = |f: &str, v: &Option<Spanned<Vec<Quantity>>>| match v {
         Some(v) => c.vector(&key(f), v, dim, Dimension::Length),
         None => c.err(&key(f), span.clone(), "is required for this region"),
@@ -1115,13 +1247,35 @@ fn read_region(
     let kind = match r.kind.get_ref().as_str() {
         "fluid" => RegionKind::Fluid,
         "wall" | "tank" => RegionKind::Wall,
+        "void" => RegionKind::Void,
+        "outlet" => RegionKind::Outlet,
         other => {
             return c.err(
                 &key("kind"),
                 r.kind.span(),
-                format!("unknown kind \"{other}\" (use fluid, wall or tank)"),
+                format!("unknown kind \"{other}\" (use fluid, wall, tank, void or outlet)"),
             );
         }
+    };
+    let material = match (&r.material, kind) {
+        (Some(m), RegionKind::Fluid | RegionKind::Wall) => {
+            material_index(c, &key("material"), m, materials)?
+        }
+        (None, RegionKind::Fluid | RegionKind::Wall) => {
+            return c.err(
+                &key("material"),
+                span,
+                "is required for a fluid or wall region",
+            );
+        }
+        (Some(m), _) => {
+            return c.err(
+                &key("material"),
+                m.span(),
+                "a void or outlet holds no material",
+            );
+        }
+        (None, _) => 0,
     };
     let boxed = || -> Result<(Vec<f64>, Vec<f64>), CaseError> {
         let (min, max) = (need_vec("min", &r.min)?, need_vec("max", &r.max)?);
@@ -1178,12 +1332,19 @@ fn read_region(
                     height_m: need("height", &r.height)?,
                 }
             }
+            Some("ball") => RegionShape::Ball {
+                centre: need_vec("centre", &r.centre)?,
+                radius_m: match &r.radius {
+                    Some(q) => c.positive(&key("radius"), q, Dimension::Length)?,
+                    None => return c.err(&key("radius"), span.clone(), "is required for a ball"),
+                },
+            },
             Some(other) => {
                 let s = r.shape.as_ref().map_or(span.clone(), |s| s.span());
                 return c.err(
                     &key("shape"),
                     s,
-                    format!("unknown shape \"{other}\" (use box or cylinder)"),
+                    format!("unknown shape \"{other}\" (use box, cylinder or ball)"),
                 );
             }
         }

@@ -248,12 +248,9 @@ pub fn write_scatter_png(
     let (w, h) = main.dim_in_pixel();
     let w = f64::from(w - 2 * MARGIN - Y_AREA);
     let h = f64::from(h - 2 * MARGIN - X_AREA);
-    let x = padded(extent(pts.iter().map(|p| p.0)));
-    let y = padded(extent(pts.iter().map(|p| p.1)));
-    let scale = ((x.1 - x.0) / w).max((y.1 - y.0) / h);
-    let grow = |(lo, hi): Pt, px: f64| ((lo + hi - scale * px) / 2.0, (lo + hi + scale * px) / 2.0);
+    let (x, y) = equal_aspect(pts.iter().map(|p| (p.0, p.1)), w, h);
     let err = |e: DrawErr| draw_err(path, e);
-    let mut chart = chart(&main, grow(x, w), grow(y, h), [x_label, y_label]).map_err(err)?;
+    let mut chart = chart(&main, x, y, [x_label, y_label]).map_err(err)?;
     let (v0, v1) = extent(pts.iter().map(|p| p.2));
     let norm = |v: f64| if v1 > v0 { (v - v0) / (v1 - v0) } else { 0.5 };
     let dot = |&(x, y, v): &(f64, f64, f64)| Circle::new((x, y), 2, jet(norm(v)).filled());
@@ -277,6 +274,94 @@ pub fn write_scatter_png(
         Rectangle::new([(0.0, level(i)), (1.0, level(i + 1))], colour.filled())
     });
     cbar.draw_series(bands).map_err(err)?;
+    area.present().map_err(err)
+}
+
+/// One class of particles in a section picture, drawn in one colour (`0xRRGGBB`).
+pub struct Layer {
+    pub label: String,
+    pub colour: u32,
+    pub points: Vec<Pt>,
+}
+
+/// Equal-aspect x and y ranges holding `pts` in a plotting area of `w` × `h` pixels.
+fn equal_aspect(pts: impl Iterator<Item = Pt> + Clone, w: f64, h: f64) -> (Pt, Pt) {
+    let x = padded(extent(pts.clone().map(|p| p.0)));
+    let y = padded(extent(pts.map(|p| p.1)));
+    let scale = ((x.1 - x.0) / w).max((y.1 - y.0) / h);
+    let grow = |(lo, hi): Pt, px: f64| ((lo + hi - scale * px) / 2.0, (lo + hi + scale * px) / 2.0);
+    (grow(x, w), grow(y, h))
+}
+
+/// A section picture for engineers: particles in classes (ground, grout, soilcrete...)
+/// with a legend, drawn at equal aspect ratio, with optional measured circles
+/// `(x, y, radius, label)` and a scale bar of `scale_bar_m` in the lower left corner.
+pub fn write_section_png(
+    title: &str,
+    labels: [&str; 2],
+    layers: &[Layer],
+    circles: &[(f64, f64, f64, String)],
+    scale_bar_m: f64,
+    path: &Path,
+) -> Result<(), PlotError> {
+    let all = layers.iter().flat_map(|l| l.points.iter().copied());
+    let finite = |p: &Pt| p.0.is_finite() && p.1.is_finite();
+    if !all.clone().any(|p| finite(&p)) {
+        return Err(PlotError::NoData(path.into()));
+    }
+    let area = canvas(path, title)?;
+    let (w, h) = area.dim_in_pixel();
+    let (w, h) = (f64::from(w - 2 * MARGIN - Y_AREA), f64::from(h - 2 * MARGIN - X_AREA));
+    let (x, y) = equal_aspect(all.filter(finite), w, h);
+    let err = |e: DrawErr| draw_err(path, e);
+    let mut chart = chart(&area, x, y, labels).map_err(err)?;
+    let rgb = |c: u32| RGBColor((c >> 16) as u8, (c >> 8) as u8, c as u8);
+    let px = (w / (x.1 - x.0)).max(1e-12);
+    for layer in layers.iter().filter(|l| !l.points.is_empty()) {
+        let colour = rgb(layer.colour);
+        let dot = move |&p: &Pt| Circle::new(p, 2, colour.filled());
+        let anno = chart
+            .draw_series(layer.points.iter().filter(|p| finite(p)).map(dot))
+            .map_err(err)?;
+        anno.label(layer.label.as_str());
+        anno.legend(move |(x, y)| Circle::new((x + 12, y), 4, colour.filled()));
+    }
+    for (i, (cx, cy, r, label)) in circles.iter().enumerate() {
+        let colour = rgb(COLOURS[3 + i % 5]);
+        let ring: Vec<Pt> = (0..=180)
+            .map(|k| {
+                let t = f64::from(k) / 180.0 * std::f64::consts::TAU;
+                (cx + r * t.cos(), cy + r * t.sin())
+            })
+            .collect();
+        let stroke = colour.stroke_width(2);
+        let anno = chart
+            .draw_series(std::iter::once(DashedPathElement::new(ring, 8, 5, stroke)))
+            .map_err(err)?;
+        anno.label(label.as_str());
+        anno.legend(move |(x, y)| PathElement::new([(x, y), (x + 24, y)], stroke));
+    }
+    if scale_bar_m > 0.0 {
+        let (x0, y0) = (x.0 + 0.05 * (x.1 - x.0), y.0 + 0.05 * (y.1 - y.0));
+        let bar = [(x0, y0), (x0 + scale_bar_m, y0)];
+        chart
+            .draw_series(std::iter::once(PathElement::new(bar, BLACK.stroke_width(4))))
+            .map_err(err)?;
+        let text = format!("{} m", scale_bar_m);
+        let lift = 8.0 / px;
+        chart
+            .draw_series(std::iter::once(Text::new(
+                text,
+                (x0, y0 + lift),
+                ("sans-serif", 15).into_font().color(&BLACK),
+            )))
+            .map_err(err)?;
+    }
+    let mut legend = chart.configure_series_labels();
+    legend.background_style(WHITE.mix(0.9)).border_style(BLACK);
+    legend.label_font(("sans-serif", 15));
+    legend.position(SeriesLabelPosition::UpperRight);
+    legend.draw().map_err(err)?;
     area.present().map_err(err)
 }
 
@@ -335,6 +420,27 @@ mod tests {
         let pts: Vec<_> = grid.map(|(x, y)| (x, y, 1e5 * (x * x + y))).collect();
         check_png("scatter", |path| {
             write_scatter_png("Section", "x [m]", "z [m]", &pts, "p [Pa]", path)
+        });
+    }
+
+    #[test]
+    fn section_writes_png() {
+        let ring = |r: f64| (0..60).map(move |k| (r * f64::from(k).cos(), r * f64::from(k).sin()));
+        let layers = vec![
+            Layer {
+                label: "ground".into(),
+                colour: 0x8c564b,
+                points: ring(0.4).collect(),
+            },
+            Layer {
+                label: "soilcrete".into(),
+                colour: 0xff7f0e,
+                points: ring(0.2).collect(),
+            },
+        ];
+        let circle = vec![(0.0, 0.0, 0.25, "D = 0.50 m".to_string())];
+        check_png("section", |path| {
+            write_section_png("Top view", ["x [m]", "y [m]"], &layers, &circle, 0.1, path)
         });
     }
 

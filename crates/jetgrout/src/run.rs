@@ -3,9 +3,11 @@
 //! and `summary.json`.
 
 use crate::case::{Case, RegionKind, RegionShape};
-use mps::bodies::{Body, Nozzle};
+use mps::bodies::{Body, Nozzle, Outlet};
 use mps::geometry::{self, GeometryError, Region, Role, Shape};
-use mps::io::{Frame, csv, vtu};
+use crate::pictures;
+use crate::soilcrete::{Column, Tracker};
+use mps::io::{Field, Frame, csv, vtu};
 use mps::terms::collision::Collision;
 use mps::terms::pressure::{PressureGradient, WallPressure};
 use mps::terms::shifting::Shifting;
@@ -64,37 +66,13 @@ pub fn build<const D: usize>(case: &Case) -> Result<Simulation<D>, RunError> {
     let regions: Vec<Region<D>> = case
         .regions
         .iter()
+        .filter(|r| r.kind != RegionKind::Outlet)
         .map(|r| Region {
-            shape: match &r.shape {
-                RegionShape::Box { min, max } => Shape::Box {
-                    min: vect(min),
-                    max: vect(max),
-                },
-                RegionShape::Cylinder {
-                    base,
-                    axis,
-                    radius_m,
-                    height_m,
-                } => Shape::Cylinder {
-                    base: vect(base),
-                    axis: vect(axis),
-                    radius: *radius_m,
-                    height: *height_m,
-                },
-                RegionShape::Tank {
-                    inner_min,
-                    inner_max,
-                    open_top,
-                } => Shape::Tank {
-                    inner_min: vect(inner_min),
-                    inner_max: vect(inner_max),
-                    open_top: *open_top,
-                },
-            },
-            role: if r.kind == RegionKind::Fluid {
-                Role::Fluid
-            } else {
-                Role::Wall
+            shape: shape(&r.shape),
+            role: match r.kind {
+                RegionKind::Fluid => Role::Fluid,
+                RegionKind::Void => Role::Void,
+                _ => Role::Wall,
             },
             material: r.material as u16,
             body: r.body.map_or(mps::NO_BODY, |b| b as u16),
@@ -114,11 +92,18 @@ pub fn build<const D: usize>(case: &Case) -> Result<Simulation<D>, RunError> {
     }
     let particles = geometry::fill(&domain, case.spacing_m, kernel.re_max(), &regions).map_err(|e| {
         RunError::Setup(match e {
-            GeometryError::OutsideDomain { index } => format!(
+            GeometryError::OutsideDomain { index } => {
+                // The index counts the regions handed to the engine, outlets left out.
+                let index = (0..case.regions.len())
+                    .filter(|&k| case.regions[k].kind != RegionKind::Outlet)
+                    .nth(index)
+                    .unwrap_or(index);
+                format!(
                 "region[{index}] ({}) lies outside the domain (tank walls add {:.4} m around the tank)",
                 describe(&case.regions[index].shape),
                 geometry::wall_depth(kernel.re_max(), case.spacing_m).ceil() * case.spacing_m
-            ),
+            )
+            }
             GeometryError::NoFluid => "no fluid particle: every fluid region lies inside a wall or outside the domain".into(),
         })
     })?;
@@ -178,6 +163,12 @@ pub fn build<const D: usize>(case: &Case) -> Result<Simulation<D>, RunError> {
             })
             .collect(),
     );
+    sim.outlets = case
+        .regions
+        .iter()
+        .filter(|r| r.kind == RegionKind::Outlet)
+        .map(|r| Outlet::new(shape(&r.shape), r.body))
+        .collect();
     sim.nozzles = case
         .nozzles
         .iter()
@@ -191,10 +182,44 @@ pub fn build<const D: usize>(case: &Case) -> Result<Simulation<D>, RunError> {
             // Rounded up, so that one row per 0.9 l0 of travel carries at least Q.
             across: ((n.diameter_m / case.spacing_m - 1e-9).ceil() as usize).max(1),
             pending_m3: 0.0,
+            impulse_n_s: 0.0,
             active: n.start_s <= 0.0,
         })
         .collect();
     Ok(sim)
+}
+
+fn shape<const D: usize>(s: &RegionShape) -> Shape<D> {
+    match s {
+        RegionShape::Box { min, max } => Shape::Box {
+            min: vect(min),
+            max: vect(max),
+        },
+        RegionShape::Cylinder {
+            base,
+            axis,
+            radius_m,
+            height_m,
+        } => Shape::Cylinder {
+            base: vect(base),
+            axis: vect(axis),
+            radius: *radius_m,
+            height: *height_m,
+        },
+        RegionShape::Tank {
+            inner_min,
+            inner_max,
+            open_top,
+        } => Shape::Tank {
+            inner_min: vect(inner_min),
+            inner_max: vect(inner_max),
+            open_top: *open_top,
+        },
+        RegionShape::Ball { centre, radius_m } => Shape::Ball {
+            centre: vect(centre),
+            radius: *radius_m,
+        },
+    }
 }
 
 fn describe(s: &RegionShape) -> String {
@@ -211,6 +236,7 @@ fn describe(s: &RegionShape) -> String {
             inner_max,
             ..
         } => format!("tank {inner_min:?}..{inner_max:?}"),
+        RegionShape::Ball { centre, radius_m } => format!("ball at {centre:?}, r {radius_m}"),
     }
 }
 
@@ -305,6 +331,13 @@ pub struct Summary {
     pub csv_frames: usize,
     /// The force of the fluid on each body in the last step.
     pub bodies: Vec<BodyLoad>,
+    /// The soilcrete column's largest diameter and height (cases with a `[column]`).
+    pub column_diameter_m: Option<f64>,
+    pub column_height_m: Option<f64>,
+    /// The whole measurement (slices, volume, mud discharged).
+    pub column: Option<Column>,
+    /// The pictures written.
+    pub pictures: Vec<String>,
 }
 
 /// The load on one body at the end of a run (N in 3D, N/m in 2D).
@@ -362,10 +395,15 @@ impl Outputs {
         })
     }
 
-    fn vtk<const D: usize>(&mut self, sim: &Simulation<D>) -> Result<(), RunError> {
+    fn vtk<const D: usize>(
+        &mut self,
+        sim: &Simulation<D>,
+        tracker: Option<&Tracker>,
+    ) -> Result<(), RunError> {
         let name = format!("frame_{:05}.vtu", self.vtk.len());
         let path = self.dir.join("vtk").join(&name);
-        vtu::write(&path, &frame(sim)).map_err(io_err(&path))?;
+        let flags = tracker.map(|t| t.flags(sim));
+        vtu::write(&path, &frame(sim, &soilcrete_field(&flags))).map_err(io_err(&path))?;
         self.vtk.push((sim.time_s(), name));
         // Rewritten after every frame, so that a run that stops early leaves a valid series.
         let pvd = self.dir.join("vtk/particles.pvd");
@@ -374,7 +412,7 @@ impl Outputs {
 
     fn csv<const D: usize>(&mut self, sim: &Simulation<D>) -> Result<(), RunError> {
         let path = self.dir.join(format!("frames/frame_{:05}.csv", self.csv));
-        csv::write(&path, &frame(sim)).map_err(io_err(&path))?;
+        csv::write(&path, &frame(sim, &[])).map_err(io_err(&path))?;
         let times = self.dir.join("frames/times.csv");
         let line = format!("{},{}\n", self.csv, sim.time_s());
         use std::io::Write;
@@ -388,12 +426,22 @@ impl Outputs {
     }
 }
 
-fn frame<const D: usize>(sim: &Simulation<D>) -> Frame<'_, D> {
+fn frame<'a, const D: usize>(sim: &'a Simulation<D>, extra: &'a [Field<'a>]) -> Frame<'a, D> {
     Frame {
         particles: &sim.particles,
         materials: &sim.materials,
-        extra: &[],
+        extra,
     }
+}
+
+fn soilcrete_field(flags: &Option<Vec<f64>>) -> Vec<Field<'_>> {
+    flags
+        .iter()
+        .map(|f| Field {
+            name: "soilcrete",
+            values: f,
+        })
+        .collect()
 }
 
 fn run_dim<const D: usize>(
@@ -402,6 +450,7 @@ fn run_dim<const D: usize>(
     progress: &mut dyn FnMut(&Progress),
 ) -> Result<Summary, RunError> {
     let mut sim = build::<D>(case)?;
+    let tracker = case.column.clone().map(|c| Tracker::new(c, &sim));
     let csv_every = opts.csv_every_s.or(case.csv_every_s);
     let vtk_every = case.vtk_every_s.unwrap_or(case.end_time_s / 20.0);
     let mut out = Outputs::new(&opts.out_dir, csv_every.is_some())?;
@@ -422,7 +471,7 @@ fn run_dim<const D: usize>(
     loop {
         let t = sim.time_s();
         if t + eps >= next_vtk {
-            out.vtk(&sim)?;
+            out.vtk(&sim, tracker.as_ref())?;
             next_vtk += vtk_every;
         }
         if let Some(every) = csv_every
@@ -471,7 +520,30 @@ fn run_dim<const D: usize>(
     }
     let wall = started.elapsed().as_secs_f64();
     let final_csv = opts.out_dir.join("final.csv");
-    csv::write(&final_csv, &frame(&sim)).map_err(io_err(&final_csv))?;
+    let flags = tracker.as_ref().map(|t| t.flags(&sim));
+    csv::write(&final_csv, &frame(&sim, &soilcrete_field(&flags))).map_err(io_err(&final_csv))?;
+    let column = tracker
+        .as_ref()
+        .zip(flags.as_ref())
+        .map(|(t, f)| t.measure(&sim, f));
+    let mut pictures = Vec::new();
+    if let (Some(t), Some(f), Some(c)) = (&tracker, &flags, &column) {
+        let path = opts.out_dir.join("column.csv");
+        let mut text = String::from("z_m,diameter_m,mean_diameter_m,particles\n");
+        for s in &c.slices {
+            text += &format!("{},{},{},{}\n", s.z_m, s.diameter_m, s.mean_diameter_m, s.particles);
+        }
+        std::fs::write(&path, text).map_err(io_err(&path))?;
+        if c.soilcrete_particles > 0 {
+            let written = pictures::write(&opts.out_dir, &sim, t, f, c).map_err(|e| {
+                RunError::Output {
+                    path: opts.out_dir.display().to_string(),
+                    reason: e.to_string(),
+                }
+            })?;
+            pictures = written.iter().map(|p| p.display().to_string()).collect();
+        }
+    }
     let steps = sim.steps();
     let summary = Summary {
         case: case.name.clone(),
@@ -525,6 +597,10 @@ fn run_dim<const D: usize>(
                 centre_m: b.centre_m.iter().copied().collect(),
             })
             .collect(),
+        column_diameter_m: column.as_ref().map(|c| c.column_diameter_m),
+        column_height_m: column.as_ref().map(|c| c.column_height_m),
+        column,
+        pictures,
     };
     let path = opts.out_dir.join("summary.json");
     let json = serde_json::to_string_pretty(&summary).map_err(|e| RunError::Output {

@@ -14,6 +14,7 @@
 //! are gathered per fluid particle and summed in index order, so loads do not depend on the
 //! thread count.
 
+use crate::geometry::Shape;
 use crate::vector::Vect;
 
 /// The body id of a particle that belongs to no body (fixed walls and fluid).
@@ -88,6 +89,14 @@ impl<const D: usize> Body<D> {
 /// (one row of n particles of volume l0^D each time Q·t grows by n l0^D), so that the jet
 /// is a train of particles spaced v n l0^D/Q apart, more than l0 when the nozzle is small.
 /// Slowing the jet to fill a wider opening would keep the mass flux but lose momentum flux.
+///
+/// A row is emitted only into free space: two particles at one point would make the number
+/// density unbounded. When fluid is in the way (a jet into water or into ground), the nozzle
+/// drives it: the particles within 0.9 l0 of the row are brought up to the jet velocity along
+/// the jet, as the jet's front, until the space is clear. The impulse they get is drawn from
+/// the momentum the jet has delivered so far (ρQv per second, less what the emitted rows
+/// carried), so the nozzle never puts in more momentum than the jet has, and the volume not
+/// yet emitted follows as soon as the way is clear.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Nozzle<const D: usize> {
     pub material: u16,
@@ -102,6 +111,8 @@ pub struct Nozzle<const D: usize> {
     pub across: usize,
     /// Volume accumulated but not yet emitted (m³, or m² in 2D).
     pub pending_m3: f64,
+    /// Momentum delivered by the jet but not yet given to particles (N·s, or N·s/m in 2D).
+    pub impulse_n_s: f64,
     /// Whether the nozzle sprays now (a process schedule switches it).
     pub active: bool,
 }
@@ -144,6 +155,59 @@ impl<const D: usize> Nozzle<D> {
             }
         }
         out
+    }
+}
+
+/// An outflow: fluid particles that enter its shape leave the simulation, counted per
+/// material. It stands for an escape path the model does not resolve, such as the annulus
+/// of a borehole through which mud rises to the surface, in a horizontal-slab model.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Outlet<const D: usize> {
+    pub shape: Shape<D>,
+    /// The body it moves with, if any (it follows the body's centre, not its rotation, so
+    /// give it a shape symmetric about the body's axis).
+    pub body: Option<usize>,
+    /// Particles removed so far, per material index.
+    pub removed: Vec<usize>,
+}
+
+impl<const D: usize> Outlet<D> {
+    /// An outlet that has removed nothing yet.
+    pub fn new(shape: Shape<D>, body: Option<usize>) -> Self {
+        Self {
+            shape,
+            body,
+            removed: Vec::new(),
+        }
+    }
+
+    /// Moves the shape by `d` (its body's displacement over a step).
+    pub fn translate(&mut self, d: &Vect<D>) {
+        match &mut self.shape {
+            Shape::Box { min, max } => {
+                *min += d;
+                *max += d;
+            }
+            Shape::Cylinder { base, .. } => *base += d,
+            Shape::Ball { centre, .. } => *centre += d,
+            Shape::Tank {
+                inner_min,
+                inner_max,
+                ..
+            } => {
+                *inner_min += d;
+                *inner_max += d;
+            }
+        }
+    }
+
+    /// Records one removed particle of `material`.
+    pub fn count(&mut self, material: u16) {
+        let m = material as usize;
+        if self.removed.len() <= m {
+            self.removed.resize(m + 1, 0);
+        }
+        self.removed[m] += 1;
     }
 }
 
@@ -206,6 +270,7 @@ mod tests {
             flow_m3_per_s: 1e-3,
             across: 2,
             pending_m3: 0.0,
+            impulse_n_s: 0.0,
             active: true,
         };
         let row = n.row(0.01);

@@ -21,6 +21,8 @@ pub enum Shape<const D: usize> {
         radius: f64,
         height: f64,
     },
+    /// Ball: a disc in 2D, a sphere in 3D.
+    Ball { centre: Vect<D>, radius: f64 },
     /// The walls of a tank whose inside is the box `inner_min..inner_max`, as thick as the
     /// kernel needs; `open_top` leaves the top face open up to the domain's top.
     Tank {
@@ -45,6 +47,7 @@ impl<const D: usize> Shape<D> {
                 let along = d.dot(axis);
                 along >= 0.0 && along <= *height && (d - axis * along).norm() <= *radius
             }
+            Shape::Ball { centre, radius } => (p - centre).norm() <= *radius,
             Shape::Tank {
                 inner_min,
                 inner_max,
@@ -93,6 +96,9 @@ impl<const D: usize> Shape<D> {
                 }
                 (lo, hi)
             }
+            Shape::Ball { centre, radius } => {
+                (centre.add_scalar(-radius), centre.add_scalar(*radius))
+            }
             Shape::Tank {
                 inner_min,
                 inner_max,
@@ -124,6 +130,13 @@ impl<const D: usize> Shape<D> {
                     std::f64::consts::PI * radius * radius * height
                 }
             }
+            Shape::Ball { radius, .. } => {
+                if D == 2 {
+                    std::f64::consts::PI * radius * radius
+                } else {
+                    4.0 / 3.0 * std::f64::consts::PI * radius.powi(3)
+                }
+            }
             _ => clipped,
         }
     }
@@ -133,6 +146,8 @@ impl<const D: usize> Shape<D> {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Role {
     Fluid,
+    /// Empty space carved out of the fluid regions listed before it.
+    Void,
     Wall,
 }
 
@@ -159,8 +174,8 @@ pub fn wall_depth(re_max: f64, spacing: f64) -> f64 {
     re_max / spacing + 0.5
 }
 
-/// Fills the regions on the lattice of spacing `l0`. Later fluid regions take precedence over
-/// earlier ones; walls take precedence over fluid. Wall particles within √D·l0 of open space
+/// Fills the regions on the lattice of spacing `l0`. Later fluid (and void) regions take
+/// precedence over earlier ones; walls take precedence over fluid. Wall particles within √D·l0 of open space
 /// become [`Kind::Wall`], deeper ones [`Kind::Dummy`] up to [`wall_depth`], the rest is dropped.
 /// Fluid regions that all fall inside walls or outside the domain are an error; no fluid
 /// region at all is not (the fluid may come from nozzles).
@@ -211,9 +226,12 @@ pub fn fill<const D: usize>(
             *particles.body.last_mut().expect("just pushed") = region.body;
         });
     }
-    let fluids: Vec<&Region<D>> = regions.iter().filter(|r| r.role == Role::Fluid).collect();
+    let fluids: Vec<&Region<D>> = regions.iter().filter(|r| r.role != Role::Wall).collect();
     let mut any_fluid = false;
     for (f, region) in fluids.iter().enumerate() {
+        if region.role == Role::Void {
+            continue;
+        }
         for_each_lattice_point(domain, spacing, &region.shape.bounds(thickness), |p| {
             if region.shape.contains(p, thickness)
                 && !solid(p)
@@ -226,7 +244,7 @@ pub fn fill<const D: usize>(
             }
         });
     }
-    if !any_fluid && !fluids.is_empty() {
+    if !any_fluid && fluids.iter().any(|r| r.role == Role::Fluid) {
         return Err(GeometryError::NoFluid);
     }
     Ok(particles)

@@ -1,6 +1,6 @@
 //! The simulation: state, configuration and the semi-implicit time step.
 
-use crate::bodies::{Body, Loads, NO_BODY, Nozzle};
+use crate::bodies::{Body, Loads, NO_BODY, Nozzle, Outlet};
 use crate::domain::Domain;
 use crate::kernel::Kernel;
 use crate::material::Material;
@@ -170,6 +170,8 @@ pub struct Simulation<const D: usize> {
     pub bodies: Vec<Body<D>>,
     /// Inflow nozzles; the caller may switch them and change their flow between steps.
     pub nozzles: Vec<Nozzle<D>>,
+    /// Outflows; each counts the particles it removed.
+    pub outlets: Vec<Outlet<D>>,
     /// Particles emitted by the nozzles so far.
     emitted: usize,
     next_id: u32,
@@ -240,6 +242,7 @@ impl<const D: usize> Simulation<D> {
             materials,
             bodies: Vec::new(),
             nozzles: Vec::new(),
+            outlets: Vec::new(),
             emitted: 0,
             next_id,
             explicit,
@@ -401,7 +404,12 @@ impl<const D: usize> Simulation<D> {
                 }
             });
 
-        // The rotation axes move with their bodies.
+        // The rotation axes, and the outlets, move with their bodies.
+        for o in self.outlets.iter_mut() {
+            if let Some(b) = o.body {
+                o.translate(&(centres[b] - self.bodies[b].centre_m));
+            }
+        }
         for (b, c) in self.bodies.iter_mut().zip(centres) {
             b.centre_m = c;
         }
@@ -447,59 +455,71 @@ impl<const D: usize> Simulation<D> {
         })
     }
 
-    /// Emits the rows of particles the active nozzles owe after `dt` (see [`Nozzle`]).
+    /// Emits the rows of particles the active nozzles owe after `dt`, or drives the fluid
+    /// in their way (see [`Nozzle`]).
     fn emit(&mut self, dt: f64) {
         let l0 = self.config.kernel.spacing_m;
         let volume = l0.powi(D as i32);
         let before = self.particles.len();
+        let clear = 0.9 * l0;
         for n in self.nozzles.iter_mut().filter(|n| n.active) {
+            let rho = self.materials[n.material as usize].density_kg_per_m3;
             n.pending_m3 += n.flow_m3_per_s * dt;
+            n.impulse_n_s += rho * n.flow_m3_per_s * n.speed_m_per_s * dt;
             let row = n.row(l0);
             let row_volume = row.len() as f64 * volume;
-            let carried = n.body.map(|b| &self.bodies[b]);
+            // Momentum not delivered while the way was shut is not stored beyond two rows'
+            // worth, so that a long-blocked nozzle does not fire a burst when it opens.
+            n.impulse_n_s = n.impulse_n_s.min(2.0 * rho * row_volume * n.speed_m_per_s);
             if n.pending_m3 < row_volume {
                 continue;
             }
-            // Emitting onto a particle would put two particles at a point (an unbounded
-            // number density). Fluid in the way is pushed ahead along the jet, to 0.9 l0 in
-            // front of the row, as the jet itself would push it; a wall in the way makes the
-            // volume wait.
-            let clear = 0.9 * l0;
             let p = &mut self.particles;
             let dir = n.direction;
-            let walled = row.iter().any(|x| {
-                (0..p.len()).into_par_iter().any(|j| {
-                    p.kind[j] != Kind::Fluid && (p.position[j] - x).norm_squared() < clear * clear
-                })
-            });
-            if walled {
+            let near = |j: usize| {
+                row.iter()
+                    .any(|x| (p.position[j] - x).norm_squared() < clear * clear)
+            };
+            // A wall in the way makes the volume wait.
+            if (0..p.len())
+                .into_par_iter()
+                .any(|j| p.kind[j] != Kind::Fluid && near(j))
+            {
                 continue;
             }
-            for x in &row {
-                p.position
-                    .par_iter_mut()
-                    .zip(p.kind.par_iter())
-                    .for_each(|(y, k)| {
-                        let d = *y - x;
-                        if *k == Kind::Fluid && d.norm_squared() < clear * clear {
-                            let along = d.dot(&dir);
-                            *y += dir * (clear - along.min(clear));
-                        }
-                    });
-            }
-            {
+            let blockers: Vec<usize> = (0..p.len())
+                .into_par_iter()
+                .filter(|&j| p.kind[j] == Kind::Fluid && near(j))
+                .collect();
+            let carried = n.body.map(|b| &self.bodies[b]);
+            let jet = |x: &Vect<D>| {
+                let mut u = dir * n.speed_m_per_s;
+                if let Some(b) = carried {
+                    u += b.velocity_at(x);
+                }
+                u
+            };
+            if blockers.is_empty() {
                 for x in &row {
-                    let mut u = n.direction * n.speed_m_per_s;
-                    if let Some(b) = carried {
-                        u += b.velocity_at(x);
-                    }
                     self.particles.push(Kind::Fluid, n.material, *x);
-                    *self.particles.velocity.last_mut().expect("just pushed") = u;
+                    *self.particles.velocity.last_mut().expect("just pushed") = jet(x);
                     // Ids stay unique after removals: new ones continue the count.
                     *self.particles.id.last_mut().expect("just pushed") = self.next_id;
                     self.next_id += 1;
                 }
                 n.pending_m3 -= row_volume;
+                n.impulse_n_s -= rho * row_volume * n.speed_m_per_s;
+                continue;
+            }
+            for j in blockers {
+                let mass = self.materials[p.material[j] as usize].density_kg_per_m3 * volume;
+                let target = jet(&p.position[j]).dot(&dir);
+                let lack = mass * (target - p.velocity[j].dot(&dir));
+                let give = lack.min(n.impulse_n_s);
+                if give > 0.0 {
+                    p.velocity[j] += dir * (give / mass);
+                    n.impulse_n_s -= give;
+                }
             }
         }
         let added = self.particles.len() - before;
@@ -533,7 +553,8 @@ impl<const D: usize> Simulation<D> {
         self.neighbours.invalidate();
     }
 
-    /// Wraps periodic axes and removes fluid particles that left the domain.
+    /// Wraps periodic axes and removes fluid particles that left the domain or entered an
+    /// outlet.
     fn remove_escaped(&mut self) -> usize {
         let domain = &self.config.domain;
         if domain.has_periodic_axis() {
@@ -543,14 +564,33 @@ impl<const D: usize> Simulation<D> {
                 .for_each(|x| domain.wrap(x));
         }
         let p = &self.particles;
-        let keep: Vec<u32> = (0..p.len() as u32)
-            .filter(|&i| domain.contains(&p.position[i as usize]))
+        let outlets = &self.outlets;
+        // Which outlet takes each particle (usize::MAX: it left the domain; None: it stays).
+        let taken: Vec<Option<usize>> = (0..p.len())
+            .into_par_iter()
+            .map(|i| {
+                let x = &p.position[i];
+                if !domain.contains(x) {
+                    return Some(usize::MAX);
+                }
+                if p.kind[i] != Kind::Fluid {
+                    return None;
+                }
+                outlets.iter().position(|o| o.shape.contains(x, 0.0))
+            })
             .collect();
+        let mut keep = Vec::with_capacity(p.len());
+        for (i, t) in taken.iter().enumerate() {
+            match t {
+                None => keep.push(i as u32),
+                Some(usize::MAX) => self.removed += 1,
+                Some(o) => self.outlets[*o].count(p.material[i]),
+            }
+        }
         let gone = p.len() - keep.len();
         if gone > 0 {
             self.particles.permute(&keep);
             self.neighbours.invalidate();
-            self.removed += gone;
         }
         gone
     }

@@ -1,0 +1,230 @@
+//! The pictures of a jet grouting run an engineer reads: the top view at the depth of the
+//! largest diameter with the measured circle and a scale (as the paper's Figure 15), a side
+//! section through the rod axis, views of the column from four sides (Figure 14) and the
+//! diameter against depth.
+
+use crate::plots::{self, Layer, Plot, PlotError, Series, Style};
+use crate::soilcrete::{Column, Plane, Tracker};
+use mps::{Kind, Simulation};
+use std::path::{Path, PathBuf};
+
+const GROUND: u32 = 0xc8b49a;
+const SOILCRETE: u32 = 0xe0701c;
+const OTHER_FLUID: u32 = 0x4f8fd0;
+const WALL: u32 = 0x555555;
+
+/// Which class a particle is drawn in.
+fn class<const D: usize>(sim: &Simulation<D>, flags: &[f64], ground: usize, i: usize) -> usize {
+    let p = &sim.particles;
+    match (p.kind[i], flags[i] > 0.5) {
+        (Kind::Fluid, true) => 1,
+        (Kind::Fluid, false) if p.material[i] as usize == ground => 0,
+        (Kind::Fluid, false) => 2,
+        (Kind::Wall, _) => 3,
+        (Kind::Dummy, _) => 4,
+    }
+}
+
+fn layers(points: [Vec<(f64, f64)>; 4]) -> Vec<Layer> {
+    let [ground, soilcrete, other, wall] = points;
+    vec![
+        Layer {
+            label: "ground".into(),
+            colour: GROUND,
+            points: ground,
+        },
+        Layer {
+            label: "soilcrete".into(),
+            colour: SOILCRETE,
+            points: soilcrete,
+        },
+        Layer {
+            label: "water, grout, mud".into(),
+            colour: OTHER_FLUID,
+            points: other,
+        },
+        Layer {
+            label: "rod and walls".into(),
+            colour: WALL,
+            points: wall,
+        },
+    ]
+}
+
+/// A scale bar of a round length near a fifth of `extent_m`.
+fn scale_bar(extent_m: f64) -> f64 {
+    let target = extent_m / 5.0;
+    let decade = 10f64.powf(target.log10().floor());
+    [5.0, 2.0, 1.0]
+        .into_iter()
+        .map(|m| m * decade)
+        .find(|v| *v <= target)
+        .unwrap_or(decade)
+}
+
+/// Particles whose coordinate `axis` lies within `half` of `at`, projected on `(a, b)`.
+fn projected<const D: usize>(
+    sim: &Simulation<D>,
+    flags: &[f64],
+    ground: usize,
+    cut: Option<(usize, f64, f64)>,
+    (a, b): (usize, usize),
+) -> [Vec<(f64, f64)>; 4] {
+    let p = &sim.particles;
+    let mut out: [Vec<(f64, f64)>; 4] = Default::default();
+    for i in 0..p.len() {
+        let x = &p.position[i];
+        if cut.is_some_and(|(axis, at, half)| (x[axis] - at).abs() > half) {
+            continue;
+        }
+        let c = class(sim, flags, ground, i);
+        if c < 4 {
+            out[c].push((x[a], x[b]));
+        }
+    }
+    out
+}
+
+/// Writes the pictures into `dir`; returns their paths.
+pub fn write<const D: usize>(
+    dir: &Path,
+    sim: &Simulation<D>,
+    tracker: &Tracker,
+    flags: &[f64],
+    column: &Column,
+) -> Result<Vec<PathBuf>, PlotError> {
+    let spec = tracker.spec();
+    let l0 = sim.config.kernel.spacing_m;
+    let axis = sim.bodies[spec.body].centre_m;
+    let extent = (0..D)
+        .map(|a| sim.config.domain.max[a] - sim.config.domain.min[a])
+        .fold(0.0, f64::max);
+    let bar = scale_bar(extent);
+    let largest = column
+        .slices
+        .iter()
+        .max_by(|a, b| a.diameter_m.total_cmp(&b.diameter_m));
+    let circle = |d: f64, what: &str| (axis[0], axis[1], 0.5 * d, format!("{what} {d:.3} m"));
+    let mut written = Vec::new();
+    let ground = spec.ground;
+    let top = D - 1;
+    if spec.plane != Plane::Vertical {
+        let cut = match (spec.plane, largest) {
+            (Plane::Solid, Some(s)) => Some((top, s.z_m, 0.5 * l0)),
+            _ => None,
+        };
+        let depth = match cut {
+            Some((_, z, _)) => format!(" at z = {z:.3} m"),
+            None => String::new(),
+        };
+        let path = dir.join("top_view.png");
+        plots::write_section_png(
+            &format!("Top view{depth}: column diameter {:.3} m", column.column_diameter_m),
+            ["x [m]", "y [m]"],
+            &layers(projected(sim, flags, ground, cut, (0, 1))),
+            &[
+                circle(column.column_diameter_m, "largest diameter"),
+                circle(column.mean_diameter_m, "mean diameter"),
+            ],
+            bar,
+            &path,
+        )?;
+        written.push(path);
+    }
+    if spec.plane != Plane::Horizontal {
+        let cut = (D == 3).then_some((1, axis[1], 0.5 * l0));
+        let path = dir.join("side_section.png");
+        plots::write_section_png(
+            &format!(
+                "Section through the rod axis: height {:.3} m",
+                column.column_height_m
+            ),
+            ["x [m]", "z [m]"],
+            &layers(projected(sim, flags, ground, cut, (0, top))),
+            &[],
+            bar,
+            &path,
+        )?;
+        written.push(path);
+        let path = dir.join("diameter_depth.png");
+        let depth = |z: f64| spec.surface_m - z;
+        plots::write_png(
+            &Plot {
+                title: "Column diameter against depth".into(),
+                x_label: "diameter [m]".into(),
+                y_label: "depth below the surface [m]".into(),
+                series: vec![
+                    Series {
+                        label: "largest (calliper)".into(),
+                        points: column
+                            .slices
+                            .iter()
+                            .map(|s| (s.diameter_m, depth(s.z_m)))
+                            .collect(),
+                        style: Style::Line,
+                    },
+                    Series {
+                        label: "mean".into(),
+                        points: column
+                            .slices
+                            .iter()
+                            .map(|s| (s.mean_diameter_m, depth(s.z_m)))
+                            .collect(),
+                        style: Style::Dashed,
+                    },
+                ],
+                x_range: None,
+                y_range: None,
+            },
+            &path,
+        )?;
+        written.push(path);
+    }
+    if D == 3 {
+        // The soilcrete seen from four sides: projections on vertical planes.
+        for (k, name) in ["000", "090", "180", "270"].iter().enumerate() {
+            let angle = k as f64 * std::f64::consts::FRAC_PI_2;
+            let (s, c) = angle.sin_cos();
+            let p = &sim.particles;
+            let pts: Vec<(f64, f64)> = (0..p.len())
+                .filter(|&i| flags[i] > 0.5)
+                .map(|i| {
+                    let x = &p.position[i];
+                    let (dx, dy) = (x[0] - axis[0], x[1] - axis[1]);
+                    (c * dx + s * dy, x[top])
+                })
+                .collect();
+            if pts.is_empty() {
+                continue;
+            }
+            let path = dir.join(format!("view_{name}.png"));
+            plots::write_section_png(
+                &format!("Soilcrete seen from {name}°"),
+                ["across [m]", "z [m]"],
+                &[Layer {
+                    label: "soilcrete".into(),
+                    colour: SOILCRETE,
+                    points: pts,
+                }],
+                &[],
+                bar,
+                &path,
+            )?;
+            written.push(path);
+        }
+    }
+    Ok(written)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scale_bars_are_round() {
+        assert_eq!(scale_bar(1.0), 0.2);
+        assert_eq!(scale_bar(2.4), 0.2);
+        assert_eq!(scale_bar(3.0), 0.5);
+        assert_eq!(scale_bar(0.1), 0.02);
+    }
+}

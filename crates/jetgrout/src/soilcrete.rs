@@ -1,0 +1,251 @@
+//! The soilcrete column a jet grouting run leaves, read from the particles.
+//!
+//! **Criterion.** A particle is soilcrete when it is grout (a particle of a sprayed
+//! material) still inside the ground, or ground that was cut and mixed: it moved at least
+//! one particle spacing from where it started (a cut particle is carried away, an uncut
+//! one creeps far less) and has a grout particle within the mixing distance (1.5 l0 by
+//! default). Grout and ground above the ground surface, or taken by an outlet, are the mud
+//! discharged.
+//!
+//! **Measurement.** The column's axis is the vertical through the rod's centre. It is cut
+//! into horizontal slices one spacing thick (in a 2D horizontal slab, the slab is the one
+//! slice; in a 2D vertical section, each row of particles is one). In each slice the edge
+//! of the column in direction θ is the farthest soilcrete particle from the axis within a
+//! sector of 10° (in a vertical section, the two sides). The slice's diameter is the
+//! largest sum of the edges in opposite directions, as a calliper measures it; its mean
+//! diameter is twice the mean edge. The column's diameter is the largest slice diameter,
+//! its height the vertical extent of the slices whose diameter exceeds the rod's by two
+//! spacings, its volume the soilcrete particles' volume.
+
+use mps::{Kind, Simulation, Vect};
+use serde::Serialize;
+use std::collections::HashMap;
+use std::f64::consts::PI;
+
+/// How a run's column is measured: in 2D the plane of the model matters.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Plane {
+    /// 3D: slices normal to the vertical axis.
+    Solid,
+    /// 2D top view (a horizontal slab): one slice round the rod axis.
+    Horizontal,
+    /// 2D side view through the rod axis: one slice per particle row.
+    Vertical,
+}
+
+/// The `[column]` section of a case, in SI and material indices.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ColumnSpec {
+    /// The ground material.
+    pub ground: usize,
+    /// The grout materials (those the stages spray into the ground as cement slurry).
+    pub grout: Vec<usize>,
+    /// The rod, whose centre gives the column axis.
+    pub body: usize,
+    pub plane: Plane,
+    /// The ground surface height (m); above it is discharged mud. Infinite in a slab.
+    pub surface_m: f64,
+    pub rod_radius_m: f64,
+    pub mixing_distance_m: f64,
+}
+
+/// One horizontal slice of the column.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct Slice {
+    /// Height of the slice centre (m; 0 in a horizontal slab).
+    pub z_m: f64,
+    pub diameter_m: f64,
+    pub mean_diameter_m: f64,
+    pub particles: usize,
+}
+
+/// The measured column.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct Column {
+    pub column_diameter_m: f64,
+    /// The mean diameter of the slice with the largest diameter.
+    pub mean_diameter_m: f64,
+    /// Depth below the surface of the slice with the largest diameter (m; 0 in a slab).
+    pub depth_of_largest_m: f64,
+    pub column_height_m: f64,
+    /// Volume of soilcrete (m³; m² per metre in 2D).
+    pub volume_m3: f64,
+    /// Volume of mud discharged (above the surface or into outlets), per material name.
+    pub discharged_m3: Vec<(String, f64)>,
+    pub soilcrete_particles: usize,
+    pub slices: Vec<Slice>,
+}
+
+/// Remembers where each ground particle started, to tell cut particles from uncut ones.
+pub struct Tracker {
+    spec: ColumnSpec,
+    start: HashMap<u32, Vec<f64>>,
+}
+
+const SECTORS: usize = 36;
+
+impl Tracker {
+    /// Records the start positions of the ground particles of `sim`.
+    pub fn new<const D: usize>(spec: ColumnSpec, sim: &Simulation<D>) -> Self {
+        let p = &sim.particles;
+        let start = (0..p.len())
+            .filter(|&i| p.kind[i] == Kind::Fluid && p.material[i] as usize == spec.ground)
+            .map(|i| (p.id[i], p.position[i].iter().copied().collect()))
+            .collect();
+        Self { spec, start }
+    }
+
+    pub fn spec(&self) -> &ColumnSpec {
+        &self.spec
+    }
+
+    /// 1 for each soilcrete particle of `sim`, 0 for the others.
+    pub fn flags<const D: usize>(&self, sim: &Simulation<D>) -> Vec<f64> {
+        let p = &sim.particles;
+        let l0 = sim.config.kernel.spacing_m;
+        let s = &self.spec;
+        let top = D - 1;
+        let below = |i: usize| s.plane == Plane::Horizontal || p.position[i][top] <= s.surface_m;
+        let is_grout = |i: usize| {
+            p.kind[i] == Kind::Fluid && s.grout.contains(&(p.material[i] as usize))
+        };
+        // Grout particles hashed on cells one mixing distance wide.
+        let h = s.mixing_distance_m;
+        let cell = |x: &Vect<D>| -> Vec<i64> { x.iter().map(|c| (c / h).floor() as i64).collect() };
+        let mut grid: HashMap<Vec<i64>, Vec<usize>> = HashMap::new();
+        for i in (0..p.len()).filter(|&i| is_grout(i)) {
+            grid.entry(cell(&p.position[i])).or_default().push(i);
+        }
+        let mut offsets = vec![Vec::<i64>::new()];
+        for _ in 0..D {
+            offsets = offsets
+                .into_iter()
+                .flat_map(|o| (-1..=1).map(move |d| [o.clone(), vec![d]].concat()))
+                .collect();
+        }
+        let mixed = |i: usize| {
+            let c = cell(&p.position[i]);
+            offsets.iter().any(|o| {
+                let k: Vec<i64> = c.iter().zip(o).map(|(a, b)| a + b).collect();
+                grid.get(&k).is_some_and(|v| {
+                    v.iter()
+                        .any(|&j| (p.position[j] - p.position[i]).norm() <= h)
+                })
+            })
+        };
+        (0..p.len())
+            .map(|i| {
+                if p.kind[i] != Kind::Fluid || !below(i) {
+                    return 0.0;
+                }
+                if is_grout(i) {
+                    return 1.0;
+                }
+                let cut = self.start.get(&p.id[i]).is_some_and(|x0| {
+                    let d2: f64 = (0..D).map(|a| (p.position[i][a] - x0[a]).powi(2)).sum();
+                    d2 >= l0 * l0
+                });
+                f64::from(u8::from(cut && mixed(i)))
+            })
+            .collect()
+    }
+
+    /// Measures the column from the soilcrete `flags` (see the module doc).
+    pub fn measure<const D: usize>(&self, sim: &Simulation<D>, flags: &[f64]) -> Column {
+        let p = &sim.particles;
+        let s = &self.spec;
+        let l0 = sim.config.kernel.spacing_m;
+        let axis = sim.bodies[s.body].centre_m;
+        let top = D - 1;
+        let slice_of = |x: &Vect<D>| match s.plane {
+            Plane::Horizontal => 0,
+            _ => (x[top] / l0).floor() as i64,
+        };
+        // Per slice: the farthest soilcrete particle in each sector, and the count.
+        let mut slices: std::collections::BTreeMap<i64, ([f64; SECTORS], usize)> =
+            Default::default();
+        let mut count = 0;
+        for i in (0..p.len()).filter(|&i| flags[i] > 0.5) {
+            count += 1;
+            let x = &p.position[i];
+            let (r, theta) = match s.plane {
+                Plane::Vertical => {
+                    let dx = x[0] - axis[0];
+                    (dx.abs(), if dx >= 0.0 { 0.0 } else { PI })
+                }
+                _ => {
+                    let (dx, dy) = (x[0] - axis[0], x[1] - axis[1]);
+                    (dx.hypot(dy), dy.atan2(dx).rem_euclid(2.0 * PI))
+                }
+            };
+            let sector = ((theta / (2.0 * PI) * SECTORS as f64) as usize).min(SECTORS - 1);
+            let e = slices.entry(slice_of(x)).or_insert(([s.rod_radius_m; SECTORS], 0));
+            // The particle's outer face, half a spacing beyond its centre.
+            e.0[sector] = e.0[sector].max(r + 0.5 * l0);
+            e.1 += 1;
+        }
+        let slices: Vec<Slice> = slices
+            .into_iter()
+            .map(|(k, (edge, n))| {
+                let half = SECTORS / 2;
+                let (diameter, mean) = if s.plane == Plane::Vertical {
+                    (edge[0] + edge[half], edge[0] + edge[half])
+                } else {
+                    let d = (0..half).map(|j| edge[j] + edge[j + half]).fold(0.0, f64::max);
+                    (d, 2.0 * edge.iter().sum::<f64>() / SECTORS as f64)
+                };
+                Slice {
+                    z_m: if s.plane == Plane::Horizontal {
+                        0.0
+                    } else {
+                        (k as f64 + 0.5) * l0
+                    },
+                    diameter_m: diameter,
+                    mean_diameter_m: mean,
+                    particles: n,
+                }
+            })
+            .collect();
+        let largest = slices
+            .iter()
+            .max_by(|a, b| a.diameter_m.total_cmp(&b.diameter_m));
+        let formed: Vec<&Slice> = slices
+            .iter()
+            .filter(|sl| sl.diameter_m > 2.0 * s.rod_radius_m + 2.0 * l0)
+            .collect();
+        let height = match (formed.first(), formed.last(), s.plane) {
+            (_, _, Plane::Horizontal) => 0.0,
+            (Some(a), Some(b), _) => b.z_m - a.z_m + l0,
+            _ => 0.0,
+        };
+        let volume = l0.powi(D as i32);
+        let mut discharged: Vec<(String, f64)> =
+            sim.materials.iter().map(|m| (m.name.clone(), 0.0)).collect();
+        for o in &sim.outlets {
+            for (m, n) in o.removed.iter().enumerate() {
+                discharged[m].1 += *n as f64 * volume;
+            }
+        }
+        if s.plane != Plane::Horizontal {
+            for i in 0..p.len() {
+                if p.kind[i] == Kind::Fluid && p.position[i][top] > s.surface_m {
+                    discharged[p.material[i] as usize].1 += volume;
+                }
+            }
+        }
+        discharged.retain(|(_, v)| *v > 0.0);
+        Column {
+            column_diameter_m: largest.map_or(0.0, |l| l.diameter_m),
+            mean_diameter_m: largest.map_or(0.0, |l| l.mean_diameter_m),
+            depth_of_largest_m: match (largest, s.plane) {
+                (Some(l), Plane::Solid | Plane::Vertical) => s.surface_m - l.z_m,
+                _ => 0.0,
+            },
+            column_height_m: height,
+            volume_m3: count as f64 * volume,
+            discharged_m3: discharged,
+            soilcrete_particles: count,
+            slices,
+        }
+    }
+}
