@@ -439,5 +439,30 @@ fn run_case(case: &Case, args: &RunArgs) -> Result<(), String> {
             out.display()
         );
     }
+    if let Some(c) = &summary.column {
+        println!(
+            "soilcrete column: largest diameter {:.3} m (mean {:.3} m), height {:.3} m, volume {:.4} m{}, {} particles",
+            c.column_diameter_m,
+            c.mean_diameter_m,
+            c.column_height_m,
+            c.volume_m3,
+            if summary.dimension == 3 {
+                "³"
+            } else {
+                "² per metre"
+            },
+            c.soilcrete_particles
+        );
+    }
+    if let Some(e) = &summary.estimate {
+        println!(
+            "analytical estimate: jet {:.1} m/s from {:.2} mm, τy {:.1} kPa: reach {:.3} m, column diameter {:.3} m",
+            e.jet_velocity_m_per_s,
+            e.nozzle_diameter_mm,
+            e.yield_value_pa / 1e3,
+            e.reach_m,
+            e.column_diameter_m
+        );
+    }
     Ok(())
 }

@@ -827,6 +827,7 @@ impl Case {
                 spray,
             });
         }
+        let column_span = raw.column.as_ref().map(|c| c.span());
         let column = match &raw.column {
             Some(col) => Some(read_column(
                 &c,
@@ -839,6 +840,21 @@ impl Case {
             )?),
             None => None,
         };
+        if let (Some(col), Some(span)) = (&column, column_span) {
+            check_grouting_zone(&c, col, span, &regions, &nozzles, &stages)?;
+        }
+        for (k, st) in stages.iter().enumerate() {
+            if st.spray.is_some()
+                && st.vertical_speed_m_per_s == 0.0
+                && st.angular_velocity_rad_per_s == 0.0
+            {
+                return c.err(
+                    &format!("stage[{k}].vertical_speed"),
+                    raw.stages[k].span(),
+                    "a spraying stage needs motion: a vertical speed or a rotation (both are zero)",
+                );
+            }
+        }
         if !regions.iter().any(|r| r.kind == RegionKind::Fluid) && nozzles.is_empty() {
             return c.err(
                 "region",
@@ -901,6 +917,79 @@ impl Case {
     }
 }
 
+/// The ground's bounding box: the boxes of its fluid regions.
+fn ground_box(regions: &[Region], ground: usize) -> Option<(Vec<f64>, Vec<f64>)> {
+    regions
+        .iter()
+        .filter(|r| r.kind == RegionKind::Fluid && r.material == ground)
+        .filter_map(|r| match &r.shape {
+            RegionShape::Box { min, max } => Some((min.clone(), max.clone())),
+            _ => None,
+        })
+        .reduce(|(a, b), (c, d)| {
+            (
+                a.iter().zip(&c).map(|(x, y)| x.min(*y)).collect(),
+                b.iter().zip(&d).map(|(x, y)| x.max(*y)).collect(),
+            )
+        })
+}
+
+/// Follows the rod through the stages: every nozzle that sprays grout must stay inside the
+/// ground (across and in depth), so that the grouting zone lies within it.
+fn check_grouting_zone(
+    c: &Checker,
+    col: &ColumnSpec,
+    span: std::ops::Range<usize>,
+    regions: &[Region],
+    nozzles: &[NozzleSpec],
+    stages: &[StageSpec],
+) -> Result<(), CaseError> {
+    let Some((lo, hi)) = ground_box(regions, col.ground) else {
+        return Ok(());
+    };
+    let top = lo.len() - 1;
+    let mut lift = 0.0;
+    for (k, st) in stages.iter().enumerate() {
+        let end = lift + st.vertical_speed_m_per_s * st.duration_s;
+        let grout = st
+            .spray
+            .as_ref()
+            .is_some_and(|s| col.grout.contains(&s.material));
+        if st.body == col.body && grout {
+            for (j, n) in nozzles
+                .iter()
+                .enumerate()
+                .filter(|(_, n)| n.body == Some(col.body))
+            {
+                let r = n.position_m[..top]
+                    .iter()
+                    .map(|x| x * x)
+                    .sum::<f64>()
+                    .sqrt();
+                let across = (0..top).all(|a| n.position_m[a] >= lo[a] && n.position_m[a] <= hi[a]);
+                for z in [n.position_m[top] + lift, n.position_m[top] + end] {
+                    if z < lo[top] {
+                        return c.err(
+                            &format!("stage[{k}]"),
+                            span.clone(),
+                            format!("the grouting zone is deeper than the ground: nozzle[{j}] reaches z = {z:.3} m, below the ground's bottom at {:.3} m", lo[top]),
+                        );
+                    }
+                    if z > hi[top] + 1e-9 || !across {
+                        return c.err(
+                            &format!("nozzle[{j}].position"),
+                            span.clone(),
+                            format!("nozzle[{j}] sprays grout outside the ground in stage[{k}] (at z = {z:.3} m, {r:.3} m from the axis origin; the ground spans {lo:?}..{hi:?} m)"),
+                        );
+                    }
+                }
+            }
+        }
+        lift = end;
+    }
+    Ok(())
+}
+
 /// The `[column]` table: which materials are ground and grout, the rod, and in 2D the plane.
 fn read_column(
     c: &Checker,
@@ -947,7 +1036,9 @@ fn read_column(
             return c.err(
                 "column.plane",
                 span,
-                format!("\"{other}\" is not a plane here (2D: horizontal or vertical; 3D: leave it out)"),
+                format!(
+                    "\"{other}\" is not a plane here (2D: horizontal or vertical; 3D: leave it out)"
+                ),
             );
         }
         _ => unreachable!("the dimension is checked to be 2 or 3"),

@@ -119,7 +119,10 @@ pub fn write<const D: usize>(
         };
         let path = dir.join("top_view.png");
         plots::write_section_png(
-            &format!("Top view{depth}: column diameter {:.3} m", column.column_diameter_m),
+            &format!(
+                "Top view{depth}: column diameter {:.3} m",
+                column.column_diameter_m
+            ),
             ["x [m]", "y [m]"],
             &layers(projected(sim, flags, ground, cut, (0, 1))),
             &[

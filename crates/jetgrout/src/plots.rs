@@ -311,7 +311,10 @@ pub fn write_section_png(
     }
     let area = canvas(path, title)?;
     let (w, h) = area.dim_in_pixel();
-    let (w, h) = (f64::from(w - 2 * MARGIN - Y_AREA), f64::from(h - 2 * MARGIN - X_AREA));
+    let (w, h) = (
+        f64::from(w - 2 * MARGIN - Y_AREA),
+        f64::from(h - 2 * MARGIN - X_AREA),
+    );
     let (x, y) = equal_aspect(all.filter(finite), w, h);
     let err = |e: DrawErr| draw_err(path, e);
     let mut chart = chart(&area, x, y, labels).map_err(err)?;
@@ -345,7 +348,10 @@ pub fn write_section_png(
         let (x0, y0) = (x.0 + 0.05 * (x.1 - x.0), y.0 + 0.05 * (y.1 - y.0));
         let bar = [(x0, y0), (x0 + scale_bar_m, y0)];
         chart
-            .draw_series(std::iter::once(PathElement::new(bar, BLACK.stroke_width(4))))
+            .draw_series(std::iter::once(PathElement::new(
+                bar,
+                BLACK.stroke_width(4),
+            )))
             .map_err(err)?;
         let text = format!("{} m", scale_bar_m);
         let lift = 8.0 / px;

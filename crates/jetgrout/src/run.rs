@@ -3,10 +3,10 @@
 //! and `summary.json`.
 
 use crate::case::{Case, RegionKind, RegionShape};
+use crate::pictures;
+use crate::soilcrete::{self, Column, Estimate, Tracker};
 use mps::bodies::{Body, Nozzle, Outlet};
 use mps::geometry::{self, GeometryError, Region, Role, Shape};
-use crate::pictures;
-use crate::soilcrete::{Column, Tracker};
 use mps::io::{Field, Frame, csv, vtu};
 use mps::terms::collision::Collision;
 use mps::terms::pressure::{PressureGradient, WallPressure};
@@ -336,6 +336,8 @@ pub struct Summary {
     pub column_height_m: Option<f64>,
     /// The whole measurement (slices, volume, mud discharged).
     pub column: Option<Column>,
+    /// The analytical estimate of the column beside it.
+    pub estimate: Option<Estimate>,
     /// The pictures written.
     pub pictures: Vec<String>,
 }
@@ -531,16 +533,18 @@ fn run_dim<const D: usize>(
         let path = opts.out_dir.join("column.csv");
         let mut text = String::from("z_m,diameter_m,mean_diameter_m,particles\n");
         for s in &c.slices {
-            text += &format!("{},{},{},{}\n", s.z_m, s.diameter_m, s.mean_diameter_m, s.particles);
+            text += &format!(
+                "{},{},{},{}\n",
+                s.z_m, s.diameter_m, s.mean_diameter_m, s.particles
+            );
         }
         std::fs::write(&path, text).map_err(io_err(&path))?;
         if c.soilcrete_particles > 0 {
-            let written = pictures::write(&opts.out_dir, &sim, t, f, c).map_err(|e| {
-                RunError::Output {
+            let written =
+                pictures::write(&opts.out_dir, &sim, t, f, c).map_err(|e| RunError::Output {
                     path: opts.out_dir.display().to_string(),
                     reason: e.to_string(),
-                }
-            })?;
+                })?;
             pictures = written.iter().map(|p| p.display().to_string()).collect();
         }
     }
@@ -600,6 +604,7 @@ fn run_dim<const D: usize>(
         column_diameter_m: column.as_ref().map(|c| c.column_diameter_m),
         column_height_m: column.as_ref().map(|c| c.column_height_m),
         column,
+        estimate: soilcrete::estimate(case),
         pictures,
     };
     let path = opts.out_dir.join("summary.json");

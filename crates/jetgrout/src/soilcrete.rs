@@ -17,7 +17,9 @@
 //! its height the vertical extent of the slices whose diameter exceeds the rod's by two
 //! spacings, its volume the soilcrete particles' volume.
 
-use mps::{Kind, Simulation, Vect};
+use crate::case::Case;
+use crate::spray::Spray;
+use mps::{Kind, Rheology, Simulation, Vect};
 use serde::Serialize;
 use std::collections::HashMap;
 use std::f64::consts::PI;
@@ -76,6 +78,53 @@ pub struct Column {
     pub slices: Vec<Slice>,
 }
 
+/// The analytical column estimate beside a run ([`Spray::reach_m`]).
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct Estimate {
+    pub jet_velocity_m_per_s: f64,
+    pub nozzle_diameter_mm: f64,
+    pub yield_value_pa: f64,
+    pub reach_m: f64,
+    pub column_diameter_m: f64,
+}
+
+/// The turbulent-jet estimate for the fastest grout jet of `case` (stages first, then the
+/// nozzles' own settings) in its ground; `None` without a `[column]`, a grout jet or a
+/// ground with a yield value.
+pub fn estimate(case: &Case) -> Option<Estimate> {
+    let spec = case.column.as_ref()?;
+    let tau = match case.materials[spec.ground].rheology {
+        Rheology::Bingham {
+            yield_stress_pa, ..
+        } => yield_stress_pa,
+        Rheology::Newtonian { .. } => return None,
+    };
+    let on_rod = case.nozzles.iter().filter(|n| n.body == Some(spec.body));
+    let diameter_m = on_rod.clone().map(|n| n.diameter_m).fold(0.0, f64::max);
+    let from_stages = case
+        .stages
+        .iter()
+        .filter_map(|st| st.spray.as_ref())
+        .filter(|sp| spec.grout.contains(&sp.material))
+        .map(|sp| (sp.material, sp.speed_m_per_s));
+    let from_nozzles = on_rod
+        .filter(|n| spec.grout.contains(&n.material))
+        .map(|n| (n.material, n.speed_m_per_s));
+    let (material, speed) = from_stages
+        .chain(from_nozzles)
+        .max_by(|a, b| a.1.total_cmp(&b.1))?;
+    let rho = case.materials[material].density_kg_per_m3;
+    let spray = Spray::from_nozzle(0.5 * rho * speed * speed, rho, diameter_m, 1).ok()?;
+    let reach = spray.reach_m(tau);
+    Some(Estimate {
+        jet_velocity_m_per_s: speed,
+        nozzle_diameter_mm: spray.nozzle_diameter_mm,
+        yield_value_pa: tau,
+        reach_m: reach,
+        column_diameter_m: 2.0 * spec.rod_radius_m + 2.0 * reach,
+    })
+}
+
 /// Remembers where each ground particle started, to tell cut particles from uncut ones.
 pub struct Tracker {
     spec: ColumnSpec,
@@ -106,9 +155,8 @@ impl Tracker {
         let s = &self.spec;
         let top = D - 1;
         let below = |i: usize| s.plane == Plane::Horizontal || p.position[i][top] <= s.surface_m;
-        let is_grout = |i: usize| {
-            p.kind[i] == Kind::Fluid && s.grout.contains(&(p.material[i] as usize))
-        };
+        let is_grout =
+            |i: usize| p.kind[i] == Kind::Fluid && s.grout.contains(&(p.material[i] as usize));
         // Grout particles hashed on cells one mixing distance wide.
         let h = s.mixing_distance_m;
         let cell = |x: &Vect<D>| -> Vec<i64> { x.iter().map(|c| (c / h).floor() as i64).collect() };
@@ -179,7 +227,9 @@ impl Tracker {
                 }
             };
             let sector = ((theta / (2.0 * PI) * SECTORS as f64) as usize).min(SECTORS - 1);
-            let e = slices.entry(slice_of(x)).or_insert(([s.rod_radius_m; SECTORS], 0));
+            let e = slices
+                .entry(slice_of(x))
+                .or_insert(([s.rod_radius_m; SECTORS], 0));
             // The particle's outer face, half a spacing beyond its centre.
             e.0[sector] = e.0[sector].max(r + 0.5 * l0);
             e.1 += 1;
@@ -191,7 +241,9 @@ impl Tracker {
                 let (diameter, mean) = if s.plane == Plane::Vertical {
                     (edge[0] + edge[half], edge[0] + edge[half])
                 } else {
-                    let d = (0..half).map(|j| edge[j] + edge[j + half]).fold(0.0, f64::max);
+                    let d = (0..half)
+                        .map(|j| edge[j] + edge[j + half])
+                        .fold(0.0, f64::max);
                     (d, 2.0 * edge.iter().sum::<f64>() / SECTORS as f64)
                 };
                 Slice {
@@ -219,8 +271,11 @@ impl Tracker {
             _ => 0.0,
         };
         let volume = l0.powi(D as i32);
-        let mut discharged: Vec<(String, f64)> =
-            sim.materials.iter().map(|m| (m.name.clone(), 0.0)).collect();
+        let mut discharged: Vec<(String, f64)> = sim
+            .materials
+            .iter()
+            .map(|m| (m.name.clone(), 0.0))
+            .collect();
         for o in &sim.outlets {
             for (m, n) in o.removed.iter().enumerate() {
                 discharged[m].1 += *n as f64 * volume;
@@ -247,5 +302,130 @@ impl Tracker {
             soilcrete_particles: count,
             slices,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::case::Case;
+    use crate::run::build;
+
+    /// A 2D slab: ground with a disc of slurry of radius 0.1 m round a rod at the origin.
+    fn slab(plane: &str) -> Case {
+        let text = format!(
+            r#"
+dimension = 2
+spacing = "10 mm"
+end_time = 0.1
+gravity = [0, 0]
+[domain]
+min = [-0.4, -0.4]
+max = [0.4, 0.4]
+[materials.steel]
+density = 1000
+[materials.slurry]
+density = 1500
+viscosity = 0.28
+[materials.ground]
+density = 1600
+yield_stress = "30 kPa"
+plastic_viscosity = "17000 Pa s"
+yield_parameter = 1e-4
+[[body]]
+name = "rod"
+centre = [0, 0]
+[[region]]
+kind = "fluid"
+material = "ground"
+min = [-0.3, -0.3]
+max = [0.3, 0.3]
+[[region]]
+kind = "fluid"
+material = "slurry"
+shape = "ball"
+centre = [0, 0]
+radius = 0.1
+[[region]]
+kind = "wall"
+material = "steel"
+shape = "ball"
+centre = [0, 0]
+radius = 0.02
+body = "rod"
+[column]
+ground = "ground"
+grout = ["slurry"]
+body = "rod"
+rod_radius = "20 mm"
+plane = "{plane}"
+surface = 0.3
+"#
+        );
+        Case::from_toml(&text, "slab.toml").expect("valid case")
+    }
+
+    #[test]
+    fn a_slurry_disc_measures_its_diameter() {
+        let case = slab("horizontal");
+        let sim = build::<2>(&case).expect("builds");
+        let tracker = Tracker::new(case.column.clone().unwrap(), &sim);
+        let flags = tracker.flags(&sim);
+        let column = tracker.measure(&sim, &flags);
+        // Lattice points at (k + ½) l0 within r = 0.1 m reach 0.095 m on the axes; their
+        // outer faces lie at 0.1 m.
+        assert!((column.column_diameter_m - 0.2).abs() < 0.01, "{column:?}");
+        assert!((column.mean_diameter_m - 0.2).abs() < 0.01, "{column:?}");
+        // Uncut ground next to the slurry is not soilcrete: only the slurry counts.
+        let slurry = sim
+            .particles
+            .material
+            .iter()
+            .zip(&sim.particles.kind)
+            .filter(|(m, k)| {
+                **m as usize == case.column.as_ref().unwrap().grout[0] && **k == Kind::Fluid
+            })
+            .count();
+        assert_eq!(column.soilcrete_particles, slurry);
+        assert_eq!(column.column_height_m, 0.0);
+    }
+
+    #[test]
+    fn a_vertical_section_measures_rows() {
+        let case = slab("vertical");
+        let sim = build::<2>(&case).expect("builds");
+        let tracker = Tracker::new(case.column.clone().unwrap(), &sim);
+        let flags = tracker.flags(&sim);
+        let column = tracker.measure(&sim, &flags);
+        // The widest row of the disc is its middle one, 0.2 m across; the formed height is
+        // the rows wider than the rod plus two spacings (0.06 m): chords over 0.06 m.
+        assert!((column.column_diameter_m - 0.2).abs() < 0.011, "{column:?}");
+        let height = 2.0 * (0.1f64.powi(2) - 0.03f64.powi(2)).sqrt();
+        assert!(
+            (column.column_height_m - height).abs() <= 0.02,
+            "{column:?}"
+        );
+    }
+
+    #[test]
+    fn the_estimate_uses_the_grout_jet() {
+        let mut case = slab("horizontal");
+        assert_eq!(estimate(&case), None, "no nozzle, no estimate");
+        case.nozzles.push(crate::case::NozzleSpec {
+            material: case.column.as_ref().unwrap().grout[0],
+            position_m: vec![0.03, 0.0],
+            direction: vec![1.0, 0.0],
+            diameter_m: 3.5e-3,
+            speed_m_per_s: 155.0,
+            flow_m3_per_s: 0.5,
+            start_s: 0.0,
+            end_s: 1.0,
+            body: Some(0),
+        });
+        let e = estimate(&case).expect("a grout jet");
+        // x = 6.2 d u0 √(ρ/2τy) = 6.2 · 3.5e-3 · 155 · √(1500/60000).
+        let reach = 6.2 * 3.5e-3 * 155.0 * (1500.0f64 / 60000.0).sqrt();
+        assert!((e.reach_m - reach).abs() < 1e-9 * reach);
+        assert!((e.column_diameter_m - (0.04 + 2.0 * reach)).abs() < 1e-9);
     }
 }
