@@ -1657,4 +1657,111 @@ max = ["250 mm", "0.5 m"]
         let e = error_of("dimension = [");
         assert!(e.starts_with("case.toml: "), "{e}");
     }
+
+    /// A 2D section with a rod, its nozzle and a schedule; `{STAGES}` and `{COLUMN}` are
+    /// replaced by each test.
+    const GROUTING: &str = r#"
+dimension = 2
+spacing = "20 mm"
+end_time = 1
+[domain]
+min = [-1, -0.2]
+max = [1, 3]
+[materials.ground]
+density = 1600
+yield_stress = "30 kPa"
+plastic_viscosity = "17000 Pa s"
+yield_parameter = 1e-4
+[[region]]
+kind = "fluid"
+material = "ground"
+min = [-0.6, 0]
+max = [0.6, 1.2]
+[[region]]
+kind = "void"
+min = [-0.05, 0.8]
+max = [0.05, 1.2]
+[[body]]
+name = "rod"
+centre = [0, 1.0]
+[[region]]
+kind = "wall"
+material = "ground"
+min = [-0.025, 1.0]
+max = [0.025, 2.5]
+body = "rod"
+[[nozzle]]
+material = "cement-slurry"
+body = "rod"
+position = [0.03, 1.05]
+direction = [1, 0]
+diameter = "3.5 mm"
+speed = "155 m/s"
+{STAGES}
+[column]
+ground = "ground"
+grout = ["cement-slurry"]
+body = "rod"
+rod_radius = "25 mm"
+{COLUMN}
+"#;
+
+    fn grouting(stages: &str, column: &str) -> String {
+        GROUTING
+            .replace("{STAGES}", stages)
+            .replace("{COLUMN}", column)
+    }
+
+    const BORE_AND_LIFT: &str = r#"
+[[stage]]
+body = "rod"
+duration = 0.5
+vertical_speed = -1
+[[stage]]
+body = "rod"
+duration = 0.5
+vertical_speed = 0.5
+rotation = "20 rpm"
+material = "cement-slurry"
+pressure = "18 MPa"
+flow = 0.5
+"#;
+
+    #[test]
+    fn reads_a_jet_grouting_column() {
+        let c = Case::from_toml(&grouting(BORE_AND_LIFT, "plane = \"vertical\""), "g").unwrap();
+        let col = c.column.as_ref().unwrap();
+        assert_eq!(col.plane, Plane::Vertical);
+        assert_eq!(col.surface_m, 1.2, "the top of the ground box");
+        assert_eq!(col.mixing_distance_m, 0.03);
+        assert_eq!(c.regions[1].kind, RegionKind::Void);
+    }
+
+    #[test]
+    fn bad_grouting_input_names_the_field() {
+        let e = error_of(&grouting(BORE_AND_LIFT, ""));
+        assert!(e.contains("column.plane") && e.contains("horizontal"), "{e}");
+        let deep = BORE_AND_LIFT.replace("vertical_speed = -1", "vertical_speed = -3");
+        let e = error_of(&grouting(&deep, "plane = \"vertical\""));
+        assert!(
+            e.contains("stage[1]") && e.contains("deeper than the ground") && e.contains("nozzle[0]"),
+            "{e}"
+        );
+        let high = BORE_AND_LIFT.replace("vertical_speed = 0.5", "vertical_speed = 2");
+        let e = error_of(&grouting(&high, "plane = \"vertical\""));
+        assert!(e.contains("nozzle[0]") && e.contains("outside the ground"), "{e}");
+        let still = BORE_AND_LIFT
+            .replace("vertical_speed = 0.5", "vertical_speed = 0")
+            .replace("rotation = \"20 rpm\"", "");
+        let e = error_of(&grouting(&still, "plane = \"vertical\""));
+        assert!(e.contains("stage[1].vertical_speed") && e.contains("needs motion"), "{e}");
+        let zero = BORE_AND_LIFT.replace("flow = 0.5", "flow = 0");
+        let e = error_of(&grouting(&zero, "plane = \"vertical\""));
+        assert!(e.contains("stage[1].flow") && e.contains("positive"), "{e}");
+        let e = error_of(
+            &grouting(BORE_AND_LIFT, "plane = \"vertical\"")
+                .replace("kind = \"void\"", "kind = \"void\"\nmaterial = \"ground\""),
+        );
+        assert!(e.contains("region[1].material") && e.contains("no material"), "{e}");
+    }
 }

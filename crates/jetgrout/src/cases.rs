@@ -36,6 +36,10 @@ pub const CASES: &[(&str, &str)] = &[
         include_str!("../../../cases/rotating-nozzle.toml"),
     ),
     ("process-2d", include_str!("../../../cases/process-2d.toml")),
+    (
+        "jet-cutting-2d",
+        include_str!("../../../cases/jet-cutting-2d.toml"),
+    ),
 ];
 
 /// The case `jetgrout run` runs without arguments.

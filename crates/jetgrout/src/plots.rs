@@ -354,7 +354,7 @@ pub fn write_section_png(
             )))
             .map_err(err)?;
         let text = format!("{} m", scale_bar_m);
-        let lift = 8.0 / px;
+        let lift = 24.0 / px;
         chart
             .draw_series(std::iter::once(Text::new(
                 text,

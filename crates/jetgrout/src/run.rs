@@ -183,6 +183,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Simulation<D>, RunError> {
             across: ((n.diameter_m / case.spacing_m - 1e-9).ceil() as usize).max(1),
             pending_m3: 0.0,
             impulse_n_s: 0.0,
+            lost_m3: 0.0,
             active: n.start_s <= 0.0,
         })
         .collect();
@@ -313,6 +314,8 @@ pub struct Summary {
     pub removed_particles: usize,
     /// Particles the nozzles emitted.
     pub emitted_particles: usize,
+    /// Volume the nozzles gave up because the way was shut (m³; m² per metre in 2D).
+    pub nozzle_volume_lost_m3: f64,
     pub steps: u64,
     pub simulated_time_s: f64,
     pub wall_time_s: f64,
@@ -564,6 +567,7 @@ fn run_dim<const D: usize>(
         dummy_particles: counts.3,
         removed_particles: sim.removed(),
         emitted_particles: sim.emitted(),
+        nozzle_volume_lost_m3: sim.nozzles.iter().map(|n| n.lost_m3).sum(),
         steps,
         simulated_time_s: sim.time_s(),
         wall_time_s: wall,

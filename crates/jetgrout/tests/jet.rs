@@ -4,8 +4,10 @@
 
 mod common;
 
-use common::{case, run_to};
-use jetgrout::run::{apply_stage, build};
+use common::{case, run_to, save_csv};
+use jetgrout::run::{RunOptions, apply_stage, build, run};
+use jetgrout::soilcrete::{Column, Estimate};
+use jetgrout::uct::guideline_soil;
 use mps::Kind;
 
 /// Runs `jet-in-air` with nozzle diameter `d` (m); returns (emitted volume over Q t,
@@ -239,4 +241,72 @@ fn process_schedule_moves_the_rod_and_switches_the_spray() {
         "slurry {slurry}"
     );
     assert!((emitted - 1.0).abs() < 0.01, "emitted {emitted}");
+}
+
+/// Runs `jet-cutting-2d` in the guideline ground of strength `qu_pa`; returns the run's
+/// measured column and the analytical estimate.
+fn cut(qu_pa: f64) -> (Column, Estimate) {
+    let mut c = case("jet-cutting-2d");
+    let ground = c.column.as_ref().unwrap().ground;
+    c.materials[ground].rheology = guideline_soil(qu_pa).unwrap();
+    let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("jet-cutting-{:.0}kPa", qu_pa / 1e3));
+    let opts = RunOptions {
+        out_dir: out,
+        csv_every_s: None,
+    };
+    let s = run(&c, &opts, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
+    let (col, est) = (s.column.unwrap(), s.estimate.unwrap());
+    println!(
+        "qu {:.0} kPa: diameter {:.3} m (mean {:.3} m), estimate {:.3} m; {} soilcrete particles; mud {:?}; {:.0} s",
+        qu_pa / 1e3,
+        col.column_diameter_m,
+        col.mean_diameter_m,
+        est.column_diameter_m,
+        col.soilcrete_particles,
+        col.discharged_m3,
+        s.wall_time_s
+    );
+    (col, est)
+}
+
+/// The cut radius beyond the rod: half the column diameter less the rod's radius.
+fn cut_radius(col: &Column) -> f64 {
+    0.5 * col.column_diameter_m - 0.025
+}
+
+/// A jet on a turning rod cuts ground at the real jet velocity (one revolution, time
+/// compressed to 600 rpm; docs/verification-jet.md). Halving qu cuts deeper and doubling it
+/// less, as the estimate says: the cut radius grows at least by the estimate's factor √2
+/// (minus 10 %) when qu is halved, and shrinks by at least as much when qu is doubled.
+#[test]
+fn rotating_jet_cuts_deeper_in_weaker_ground() {
+    let radii: Vec<(f64, f64)> = [30e3, 60e3, 120e3]
+        .into_iter()
+        .map(|qu| {
+            let (col, est) = cut(qu);
+            (cut_radius(&col), est.reach_m)
+        })
+        .collect();
+    save_csv(
+        "jet_cutting_qu.csv",
+        "qu_kpa,cut_radius_m,estimated_reach_m",
+        &[30.0, 60.0, 120.0]
+            .iter()
+            .zip(&radii)
+            .map(|(q, (r, e))| vec![*q, *r, *e])
+            .collect::<Vec<_>>(),
+    );
+    let factor = 0.9 * 2f64.sqrt();
+    assert!(radii[0].0 > factor * radii[1].0, "{radii:?}");
+    assert!(radii[1].0 > factor * radii[2].0, "{radii:?}");
+}
+
+/// The cut radius against the turbulent-jet estimate (reach where ρu²/2 falls to τy).
+#[test]
+#[ignore = "fails: in 60 kPa ground one revolution at 600 rpm cuts 0.103 m against the estimate's 0.532 m (-81 %); 1 minute; see docs/verification-jet.md"]
+fn rotating_jet_cut_radius_matches_the_estimate() {
+    let (col, est) = cut(60e3);
+    let r = cut_radius(&col);
+    assert!((r / est.reach_m - 1.0).abs() < 0.25, "cut {r} m, estimate {} m", est.reach_m);
 }

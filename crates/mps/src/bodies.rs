@@ -96,7 +96,8 @@ impl<const D: usize> Body<D> {
 /// the jet, as the jet's front, until the space is clear. The impulse they get is drawn from
 /// the momentum the jet has delivered so far (ρQv per second, less what the emitted rows
 /// carried), so the nozzle never puts in more momentum than the jet has, and the volume not
-/// yet emitted follows as soon as the way is clear.
+/// yet emitted follows as soon as the way is clear, up to two rows of it; beyond that it
+/// is given up and counted in `lost_m3`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Nozzle<const D: usize> {
     pub material: u16,
@@ -113,6 +114,8 @@ pub struct Nozzle<const D: usize> {
     pub pending_m3: f64,
     /// Momentum delivered by the jet but not yet given to particles (N·s, or N·s/m in 2D).
     pub impulse_n_s: f64,
+    /// Volume given up while the way was shut for longer than two rows (m³, m² in 2D).
+    pub lost_m3: f64,
     /// Whether the nozzle sprays now (a process schedule switches it).
     pub active: bool,
 }
@@ -271,6 +274,7 @@ mod tests {
             across: 2,
             pending_m3: 0.0,
             impulse_n_s: 0.0,
+            lost_m3: 0.0,
             active: true,
         };
         let row = n.row(0.01);

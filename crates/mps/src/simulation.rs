@@ -468,9 +468,16 @@ impl<const D: usize> Simulation<D> {
             n.impulse_n_s += rho * n.flow_m3_per_s * n.speed_m_per_s * dt;
             let row = n.row(l0);
             let row_volume = row.len() as f64 * volume;
-            // Momentum not delivered while the way was shut is not stored beyond two rows'
-            // worth, so that a long-blocked nozzle does not fire a burst when it opens.
-            n.impulse_n_s = n.impulse_n_s.min(2.0 * rho * row_volume * n.speed_m_per_s);
+            // Volume and momentum not delivered while the way was shut are not stored beyond
+            // two rows' worth: a long-blocked nozzle would otherwise fire a solid burst, a
+            // row every 0.9 l0, when it opens (several times the jet's momentum flux). The
+            // volume given up is counted.
+            let cap = 2.0 * row_volume;
+            if n.pending_m3 > cap {
+                n.lost_m3 += n.pending_m3 - cap;
+                n.pending_m3 = cap;
+            }
+            n.impulse_n_s = n.impulse_n_s.min(rho * cap * n.speed_m_per_s);
             if n.pending_m3 < row_volume {
                 continue;
             }
