@@ -5,8 +5,11 @@ use crate::library;
 use crate::soilcrete::{ColumnSpec, Plane};
 use crate::units::{Dimension, Quantity, to_si};
 use mps::Rheology;
+use mps::mesh::TriangleMesh;
 use serde::Deserialize;
 use std::collections::BTreeMap;
+use std::path::Path;
+use std::sync::Arc;
 use toml::Spanned;
 
 /// A case-file error: one message naming the key (and line where known).
@@ -147,6 +150,9 @@ struct RawRegion {
     height: Option<Q>,
     open_top: Option<bool>,
     body: Option<Spanned<String>>,
+    file: Option<Spanned<String>>,
+    unit: Option<Spanned<String>>,
+    offset: Option<Spanned<Vec<Quantity>>>,
 }
 
 /// The geometry of a region, in SI units.
@@ -172,6 +178,8 @@ pub enum RegionShape {
         centre: Vec<f64>,
         radius_m: f64,
     },
+    /// A closed triangle mesh read from an STL file (3D), in metres.
+    Mesh(Arc<TriangleMesh>),
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -763,6 +771,7 @@ impl Case {
         let mut regions = Vec::new();
         for (k, r) in raw.regions.get_ref().iter().enumerate() {
             let mut region = read_region(&c, k, r, dimension, &mut materials)?;
+
             region.body = body_index(&format!("region[{k}].body"), &r.get_ref().body)?;
             if region.body.is_some() && matches!(region.kind, RegionKind::Fluid | RegionKind::Void)
             {
@@ -1321,6 +1330,93 @@ fn read_nozzle(
     })
 }
 
+/// An STL region: `file` (relative to the case file's folder), `unit` of its numbers
+/// (default m; CAD files are often in mm) and an `offset` added after scaling. The mesh must
+/// be closed: every edge shared by two faces, all faces turned the same way.
+fn read_stl(
+    c: &Checker,
+    key: &dyn Fn(&str) -> String,
+    r: &RawRegion,
+    span: std::ops::Range<usize>,
+    dim: usize,
+) -> Result<RegionShape, CaseError> {
+    if dim != 3 {
+        return c.err(&key("shape"), span, "an STL mesh needs a 3D case");
+    }
+    let Some(file) = &r.file else {
+        return c.err(&key("file"), span, "is required for an STL region");
+    };
+    let base = Path::new(c.name).parent().unwrap_or(Path::new("."));
+    let path = base.join(file.get_ref());
+    let mut reader = match std::fs::File::open(&path) {
+        Ok(f) => std::io::BufReader::new(f),
+        Err(e) => {
+            return c.err(
+                &key("file"),
+                file.span(),
+                format!("cannot open {}: {e}", path.display()),
+            );
+        }
+    };
+    let mesh = match stl_io::read_stl(&mut reader) {
+        Ok(m) => m,
+        Err(e) => {
+            return c.err(
+                &key("file"),
+                file.span(),
+                format!("{} is not a readable STL file: {e}", path.display()),
+            );
+        }
+    };
+    if mesh.faces.is_empty() {
+        return c.err(
+            &key("file"),
+            file.span(),
+            format!("{} has no triangles", path.display()),
+        );
+    }
+    if let Err(e) = mesh.validate() {
+        return c.err(
+            &key("file"),
+            file.span(),
+            format!(
+                "{} is not a closed surface ({e}); walls from STL need closed solids",
+                path.display()
+            ),
+        );
+    }
+    let scale = match &r.unit {
+        None => 1.0,
+        Some(u) => match to_si(
+            &Quantity::Text(format!("1 {}", u.get_ref())),
+            Dimension::Length,
+        ) {
+            Ok(v) => v,
+            Err(e) => return c.err(&key("unit"), u.span(), e),
+        },
+    };
+    let offset = match &r.offset {
+        Some(o) => c.vector(&key("offset"), o, 3, Dimension::Length)?,
+        None => vec![0.0; 3],
+    };
+    let point = |i: usize| -> [f64; 3] {
+        let v = mesh.vertices[i];
+        [0, 1, 2].map(|a| f64::from(v[a]) * scale + offset[a])
+    };
+    let triangles = mesh
+        .faces
+        .iter()
+        .map(|f| {
+            [
+                point(f.vertices[0]),
+                point(f.vertices[1]),
+                point(f.vertices[2]),
+            ]
+        })
+        .collect();
+    Ok(RegionShape::Mesh(Arc::new(TriangleMesh::new(triangles))))
+}
+
 fn read_region(
     c: &Checker,
     k: usize,
@@ -1430,12 +1526,22 @@ fn read_region(
                     None => return c.err(&key("radius"), span.clone(), "is required for a ball"),
                 },
             },
+            Some("stl") => {
+                if kind == RegionKind::Outlet {
+                    return c.err(
+                        &key("shape"),
+                        span.clone(),
+                        "an outlet cannot be an STL mesh",
+                    );
+                }
+                read_stl(c, &key, r, span.clone(), dim)?
+            }
             Some(other) => {
                 let s = r.shape.as_ref().map_or(span.clone(), |s| s.span());
                 return c.err(
                     &key("shape"),
                     s,
-                    format!("unknown shape \"{other}\" (use box, cylinder or ball)"),
+                    format!("unknown shape \"{other}\" (use box, cylinder, ball or stl)"),
                 );
             }
         }
@@ -1740,21 +1846,32 @@ flow = 0.5
     #[test]
     fn bad_grouting_input_names_the_field() {
         let e = error_of(&grouting(BORE_AND_LIFT, ""));
-        assert!(e.contains("column.plane") && e.contains("horizontal"), "{e}");
+        assert!(
+            e.contains("column.plane") && e.contains("horizontal"),
+            "{e}"
+        );
         let deep = BORE_AND_LIFT.replace("vertical_speed = -1", "vertical_speed = -3");
         let e = error_of(&grouting(&deep, "plane = \"vertical\""));
         assert!(
-            e.contains("stage[1]") && e.contains("deeper than the ground") && e.contains("nozzle[0]"),
+            e.contains("stage[1]")
+                && e.contains("deeper than the ground")
+                && e.contains("nozzle[0]"),
             "{e}"
         );
         let high = BORE_AND_LIFT.replace("vertical_speed = 0.5", "vertical_speed = 2");
         let e = error_of(&grouting(&high, "plane = \"vertical\""));
-        assert!(e.contains("nozzle[0]") && e.contains("outside the ground"), "{e}");
+        assert!(
+            e.contains("nozzle[0]") && e.contains("outside the ground"),
+            "{e}"
+        );
         let still = BORE_AND_LIFT
             .replace("vertical_speed = 0.5", "vertical_speed = 0")
             .replace("rotation = \"20 rpm\"", "");
         let e = error_of(&grouting(&still, "plane = \"vertical\""));
-        assert!(e.contains("stage[1].vertical_speed") && e.contains("needs motion"), "{e}");
+        assert!(
+            e.contains("stage[1].vertical_speed") && e.contains("needs motion"),
+            "{e}"
+        );
         let zero = BORE_AND_LIFT.replace("flow = 0.5", "flow = 0");
         let e = error_of(&grouting(&zero, "plane = \"vertical\""));
         assert!(e.contains("stage[1].flow") && e.contains("positive"), "{e}");
@@ -1762,6 +1879,116 @@ flow = 0.5
             &grouting(BORE_AND_LIFT, "plane = \"vertical\"")
                 .replace("kind = \"void\"", "kind = \"void\"\nmaterial = \"ground\""),
         );
-        assert!(e.contains("region[1].material") && e.contains("no material"), "{e}");
+        assert!(
+            e.contains("region[1].material") && e.contains("no material"),
+            "{e}"
+        );
+    }
+
+    /// An ASCII STL of the cube [0, 100]³ (mm), less the faces listed in `skip`.
+    fn cube_stl(skip: usize) -> String {
+        let v = |i: usize| [(i & 1) * 100, ((i >> 1) & 1) * 100, ((i >> 2) & 1) * 100];
+        let quads = [
+            [0, 2, 3, 1],
+            [4, 5, 7, 6],
+            [0, 1, 5, 4],
+            [2, 6, 7, 3],
+            [0, 4, 6, 2],
+            [1, 3, 7, 5],
+        ];
+        let mut out = String::from("solid cube\n");
+        for q in &quads[skip..] {
+            for t in [[q[0], q[1], q[2]], [q[0], q[2], q[3]]] {
+                out += "facet normal 0 0 0\nouter loop\n";
+                for i in t {
+                    let p = v(i);
+                    out += &format!("vertex {} {} {}\n", p[0], p[1], p[2]);
+                }
+                out += "endloop\nendfacet\n";
+            }
+        }
+        out + "endsolid cube\n"
+    }
+
+    fn stl_case(dir: &std::path::Path, file: &str) -> String {
+        format!(
+            r#"
+dimension = 3
+spacing = "10 mm"
+end_time = 0.1
+[domain]
+min = [-0.1, -0.1, -0.1]
+max = [0.3, 0.3, 0.3]
+[materials.steel]
+density = 7850
+[[region]]
+kind = "wall"
+material = "steel"
+shape = "stl"
+file = "{file}"
+unit = "mm"
+offset = ["50 mm", 0, 0]
+[[region]]
+kind = "fluid"
+material = "water"
+min = [0.2, 0.0, 0.0]
+max = [0.25, 0.05, 0.05]
+"#
+        )
+        .replace("{dir}", &dir.display().to_string())
+    }
+
+    #[test]
+    fn stl_walls_are_read_scaled_and_checked() {
+        let dir = std::env::temp_dir().join(format!("jetgrout-stl-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join("cube.stl"), cube_stl(0)).unwrap();
+        std::fs::write(dir.join("open.stl"), cube_stl(1)).unwrap();
+        let name = dir.join("case.toml").display().to_string();
+        let c = Case::from_toml(&stl_case(&dir, "cube.stl"), &name).unwrap();
+        let RegionShape::Mesh(m) = &c.regions[0].shape else {
+            panic!("not a mesh: {:?}", c.regions[0].shape)
+        };
+        assert!(
+            (m.volume() - 1e-3).abs() < 1e-12,
+            "0.1 m cube: {}",
+            m.volume()
+        );
+        let (lo, hi) = m.bounds();
+        let near = |a: [f64; 3], b: [f64; 3]| (0..3).all(|k| (a[k] - b[k]).abs() < 1e-12);
+        assert!(
+            near(lo, [0.05, 0.0, 0.0]) && near(hi, [0.15, 0.1, 0.1]),
+            "{lo:?} {hi:?}"
+        );
+        // 10 × 10 × 10 lattice points of 10 mm lie inside.
+        let inside = (0..40 * 40 * 40)
+            .filter(|i| {
+                let p = [i % 40, (i / 40) % 40, i / 1600].map(|k| -0.1 + (k as f64 + 0.5) * 0.01);
+                m.contains(p)
+            })
+            .count();
+        assert_eq!(inside, 1000);
+        let e = Case::from_toml(&stl_case(&dir, "missing.stl"), &name)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("region[0].file") && e.contains("cannot open"),
+            "{e}"
+        );
+        let e = Case::from_toml(&stl_case(&dir, "open.stl"), &name)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("region[0].file") && e.contains("not a closed surface"),
+            "{e}"
+        );
+        let e = Case::from_toml(
+            &stl_case(&dir, "cube.stl").replace("unit = \"mm\"", "unit = \"kPa\""),
+            &name,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("region[0].unit"), "{e}");
+        std::fs::remove_dir_all(&dir).ok();
     }
 }

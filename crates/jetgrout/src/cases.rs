@@ -37,6 +37,10 @@ pub const CASES: &[(&str, &str)] = &[
     ),
     ("process-2d", include_str!("../../../cases/process-2d.toml")),
     (
+        "jet-grouting",
+        include_str!("../../../cases/jet-grouting.toml"),
+    ),
+    (
         "jet-cutting-2d",
         include_str!("../../../cases/jet-cutting-2d.toml"),
     ),

@@ -220,6 +220,7 @@ fn shape<const D: usize>(s: &RegionShape) -> Shape<D> {
             centre: vect(centre),
             radius: *radius_m,
         },
+        RegionShape::Mesh(m) => Shape::Mesh(m.clone()),
     }
 }
 
@@ -238,6 +239,7 @@ fn describe(s: &RegionShape) -> String {
             ..
         } => format!("tank {inner_min:?}..{inner_max:?}"),
         RegionShape::Ball { centre, radius_m } => format!("ball at {centre:?}, r {radius_m}"),
+        RegionShape::Mesh(m) => format!("STL mesh spanning {:?}", m.bounds()),
     }
 }
 

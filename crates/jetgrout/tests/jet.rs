@@ -308,5 +308,9 @@ fn rotating_jet_cuts_deeper_in_weaker_ground() {
 fn rotating_jet_cut_radius_matches_the_estimate() {
     let (col, est) = cut(60e3);
     let r = cut_radius(&col);
-    assert!((r / est.reach_m - 1.0).abs() < 0.25, "cut {r} m, estimate {} m", est.reach_m);
+    assert!(
+        (r / est.reach_m - 1.0).abs() < 0.25,
+        "cut {r} m, estimate {} m",
+        est.reach_m
+    );
 }

@@ -193,6 +193,7 @@ impl<const D: usize> Outlet<D> {
             }
             Shape::Cylinder { base, .. } => *base += d,
             Shape::Ball { centre, .. } => *centre += d,
+            Shape::Mesh(m) => std::sync::Arc::make_mut(m).translate([d[0], d[1], d[2]]),
             Shape::Tank {
                 inner_min,
                 inner_max,

@@ -6,8 +6,10 @@
 //! the last fluid and the first wall layer) on the box face.
 
 use crate::domain::Domain;
+use crate::mesh::TriangleMesh;
 use crate::particles::{Kind, Particles};
 use crate::vector::Vect;
+use std::sync::Arc;
 
 /// A region of space.
 #[derive(Clone, Debug, PartialEq)]
@@ -23,6 +25,8 @@ pub enum Shape<const D: usize> {
     },
     /// Ball: a disc in 2D, a sphere in 3D.
     Ball { centre: Vect<D>, radius: f64 },
+    /// The inside of a closed triangle mesh (3D only), e.g. from an STL file.
+    Mesh(Arc<TriangleMesh>),
     /// The walls of a tank whose inside is the box `inner_min..inner_max`, as thick as the
     /// kernel needs; `open_top` leaves the top face open up to the domain's top.
     Tank {
@@ -48,6 +52,7 @@ impl<const D: usize> Shape<D> {
                 along >= 0.0 && along <= *height && (d - axis * along).norm() <= *radius
             }
             Shape::Ball { centre, radius } => (p - centre).norm() <= *radius,
+            Shape::Mesh(m) => D == 3 && m.contains([p[0], p[1], p[2]]),
             Shape::Tank {
                 inner_min,
                 inner_max,
@@ -99,6 +104,13 @@ impl<const D: usize> Shape<D> {
             Shape::Ball { centre, radius } => {
                 (centre.add_scalar(-radius), centre.add_scalar(*radius))
             }
+            Shape::Mesh(m) => {
+                let (lo, hi) = m.bounds();
+                (
+                    Vect::<D>::from_fn(|a, _| lo[a.min(2)]),
+                    Vect::<D>::from_fn(|a, _| hi[a.min(2)]),
+                )
+            }
             Shape::Tank {
                 inner_min,
                 inner_max,
@@ -130,6 +142,7 @@ impl<const D: usize> Shape<D> {
                     std::f64::consts::PI * radius * radius * height
                 }
             }
+            Shape::Mesh(m) => m.volume(),
             Shape::Ball { radius, .. } => {
                 if D == 2 {
                     std::f64::consts::PI * radius * radius

@@ -19,6 +19,7 @@ pub mod geometry;
 pub mod io;
 pub mod kernel;
 pub mod material;
+pub mod mesh;
 pub mod neighbours;
 pub mod operators;
 pub mod particles;
