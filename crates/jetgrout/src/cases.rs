@@ -47,7 +47,7 @@ pub const CASES: &[(&str, &str)] = &[
 ];
 
 /// The case `jetgrout run` runs without arguments.
-pub const DEFAULT: &str = "dam-break";
+pub const DEFAULT: &str = "jet-grouting";
 
 pub fn find(name: &str) -> Option<&'static str> {
     CASES.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)

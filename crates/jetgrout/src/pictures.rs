@@ -150,12 +150,13 @@ pub fn write<const D: usize>(
         )?;
         written.push(path);
         let path = dir.join("diameter_depth.png");
-        let depth = |z: f64| spec.surface_m - z;
+        // Drawn downwards, as a borehole log: the level below the original surface.
+        let depth = |z: f64| z - spec.surface_m;
         plots::write_png(
             &Plot {
                 title: "Column diameter against depth".into(),
                 x_label: "diameter [m]".into(),
-                y_label: "depth below the surface [m]".into(),
+                y_label: "level relative to the original ground surface [m]".into(),
                 series: vec![
                     Series {
                         label: "largest (calliper)".into(),
@@ -222,6 +223,96 @@ pub fn write<const D: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::case::Case;
+    use crate::run::build;
+
+    /// A 3D block of ground holding a slurry cylinder (r = 0.1 m, 0.2 m high) round a rod:
+    /// measured and drawn without running.
+    #[test]
+    fn a_3d_column_is_measured_and_drawn() {
+        let text = r#"
+dimension = 3
+spacing = "20 mm"
+end_time = 0.1
+[domain]
+min = [-0.3, -0.3, -0.1]
+max = [0.3, 0.3, 0.5]
+[materials.steel]
+density = 7850
+[materials.slurry]
+density = 1500
+viscosity = 0.28
+[materials.ground]
+density = 1600
+yield_stress = "30 kPa"
+plastic_viscosity = "17000 Pa s"
+yield_parameter = 1e-4
+[[body]]
+name = "rod"
+centre = [0, 0, 0.3]
+[[region]]
+kind = "fluid"
+material = "ground"
+min = [-0.2, -0.2, 0]
+max = [0.2, 0.2, 0.4]
+[[region]]
+kind = "fluid"
+material = "slurry"
+shape = "cylinder"
+base = [0, 0, 0.1]
+radius = 0.1
+height = 0.2
+[[region]]
+kind = "wall"
+material = "steel"
+shape = "cylinder"
+base = [0, 0, 0.1]
+radius = 0.02
+height = 0.4
+body = "rod"
+[column]
+ground = "ground"
+grout = ["slurry"]
+body = "rod"
+rod_radius = "20 mm"
+"#;
+        let case = Case::from_toml(text, "column3d.toml").expect("valid case");
+        let sim = build::<3>(&case).expect("builds");
+        let tracker = Tracker::new(case.column.clone().unwrap(), &sim);
+        let flags = tracker.flags(&sim);
+        let column = tracker.measure(&sim, &flags);
+        assert!((column.column_diameter_m - 0.2).abs() < 0.021, "{column:?}");
+        assert!((column.column_height_m - 0.2).abs() < 1e-9, "{column:?}");
+        assert_eq!(column.slices.len(), 10);
+        assert!((column.depth_of_largest_m - 0.2).abs() <= 0.1 + 1e-9);
+        let dir = std::env::temp_dir().join(format!("jetgrout-pictures-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let written = write(&dir, &sim, &tracker, &flags, &column).expect("pictures");
+        let names: Vec<String> = written
+            .iter()
+            .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+            .collect();
+        assert_eq!(
+            names,
+            [
+                "top_view.png",
+                "side_section.png",
+                "diameter_depth.png",
+                "view_000.png",
+                "view_090.png",
+                "view_180.png",
+                "view_270.png"
+            ]
+        );
+        for p in &written {
+            assert!(
+                std::fs::metadata(p).unwrap().len() > 2000,
+                "{}",
+                p.display()
+            );
+        }
+        std::fs::remove_dir_all(&dir).ok();
+    }
 
     #[test]
     fn scale_bars_are_round() {

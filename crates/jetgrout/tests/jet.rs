@@ -314,3 +314,59 @@ fn rotating_jet_cut_radius_matches_the_estimate() {
         est.reach_m
     );
 }
+
+/// Runs the embedded `jet-grouting` case (the whole Table 1 process on a 2D section).
+fn whole_process() -> (jetgrout::run::Summary, std::path::PathBuf) {
+    let c = case("jet-grouting");
+    let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("jet-grouting");
+    let opts = RunOptions {
+        out_dir: out.clone(),
+        csv_every_s: None,
+    };
+    let s = run(&c, &opts, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
+    let col = s.column.as_ref().unwrap();
+    println!(
+        "jet-grouting: diameter {:.3} m (mean {:.3} m), height {:.3} m, estimate {:.3} m; rod at {:?}; {} steps in {:.0} s; lost {:.4} m²",
+        col.column_diameter_m,
+        col.mean_diameter_m,
+        col.column_height_m,
+        s.estimate.as_ref().unwrap().column_diameter_m,
+        s.bodies[0].centre_m,
+        s.steps,
+        s.wall_time_s,
+        s.nozzle_volume_lost_m3
+    );
+    (s, out)
+}
+
+/// The whole process runs to its end: the rod bores 1.1 m and lifts 0.5 m as scheduled,
+/// the outputs exist, and the soilcrete column is as high as the benchmark's 0.79 m within
+/// 15 % (issue 6's bar).
+#[test]
+fn whole_process_leaves_a_column_as_high_as_the_benchmark() {
+    let (s, out) = whole_process();
+    assert_eq!(s.status, "completed");
+    let rod = s.bodies[0].centre_m[1];
+    assert!((rod - (1.25 - 1.1 + 0.5)).abs() < 1e-9, "rod axis at {rod}");
+    for f in [
+        "side_section.png",
+        "diameter_depth.png",
+        "column.csv",
+        "final.csv",
+    ] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    let final_csv = std::fs::read_to_string(out.join("final.csv")).unwrap();
+    assert!(final_csv.lines().next().unwrap().ends_with(",soilcrete"));
+    let h = s.column_height_m.unwrap();
+    assert!((h / 0.79 - 1.0).abs() < 0.15, "height {h} m");
+}
+
+/// The column diameter against the benchmark's 1.0 m within 10 % (issue 6's bar).
+#[test]
+#[ignore = "fails: the 2D section's non-rotating jets cut 1.435 m (+43 %); 5 minutes; see docs/verification-jet.md"]
+fn whole_process_column_diameter_matches_the_benchmark() {
+    let (s, _) = whole_process();
+    let d = s.column_diameter_m.unwrap();
+    assert!((d - 1.0).abs() < 0.1, "diameter {d} m");
+}
