@@ -32,6 +32,10 @@ pub const CASES: &[(&str, &str)] = &[
     ("jet-in-air", include_str!("../../../cases/jet-in-air.toml")),
     ("free-jet", include_str!("../../../cases/free-jet.toml")),
     (
+        "free-jet-3d",
+        include_str!("../../../cases/free-jet-3d.toml"),
+    ),
+    (
         "rotating-nozzle",
         include_str!("../../../cases/rotating-nozzle.toml"),
     ),

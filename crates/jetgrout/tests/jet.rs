@@ -76,7 +76,7 @@ fn sub_particle_nozzle_keeps_mass_and_momentum_flux() {
 /// averaged over 0.1–0.15 s in 1 cm bins, against Görtler's plane turbulent jet
 /// u_m/U0 = 2.40 √(b0/x) (Schlichting, *Boundary-Layer Theory*, σ = 7.67).
 #[test]
-#[ignore = "fails: with C_s = 0.12 the centreline speed is 0.95, 1.10, 1.30, 1.28 of Görtler's at x/b0 = 5, 10, 20, 30 (the jet decays too slowly); 5 minutes; see docs/verification-jet.md"]
+#[ignore = "fails: with C_s = 0.12 the centreline speed is 0.98, 1.24, 1.24, 0.64 of Görtler's at x/b0 = 5, 10, 20, 30; 5 minutes; see docs/verification-jet.md"]
 fn free_jet_into_water_centreline_decay() {
     let c = case("free-jet");
     let n = &c.nozzles[0];
@@ -369,4 +369,60 @@ fn whole_process_column_diameter_matches_the_benchmark() {
     let (s, _) = whole_process();
     let d = s.column_diameter_m.unwrap();
     assert!((d - 1.0).abs() < 0.1, "diameter {d} m");
+}
+
+/// The 3D round jet (`free-jet-3d`): centreline speed averaged over 0.1–0.15 s within 1.5 l0
+/// of the axis, against u_c = min(1, 6.2 d/x) u0 (Rajaratnam 1976), within 25 %.
+#[test]
+#[ignore = "fails: the centreline speed is 0.81, 1.11, 1.41, 1.81 of the round jet's at x/d = 4, 8, 12, 16 (too little decay; the nozzle emits 0.59 of Q t); 4 minutes; see docs/verification-jet.md"]
+fn free_jet_3d_centreline_decay() {
+    let c = case("free-jet-3d");
+    let n = &c.nozzles[0];
+    let (v, d, x0) = (n.speed_m_per_s, n.diameter_m, n.position_m[0]);
+    let l0 = c.spacing_m;
+    let mut sim = build::<3>(&c).unwrap();
+    let stations = [4.0, 8.0, 12.0, 16.0];
+    let mut sums = [0.0f64; 4];
+    let mut counts = [0usize; 4];
+    run_to(&mut sim, 0.15, |s| {
+        if s.time_s() < 0.1 {
+            return;
+        }
+        let p = &s.particles;
+        for i in 0..p.len() {
+            let r = p.position[i][1].hypot(p.position[i][2]);
+            if p.kind[i] != Kind::Fluid || r > 1.5 * l0 {
+                continue;
+            }
+            let x = p.position[i][0] - x0;
+            for (k, &s) in stations.iter().enumerate() {
+                if (x - s * d).abs() < 0.5 * l0 {
+                    sums[k] += p.velocity[i][0];
+                    counts[k] += 1;
+                }
+            }
+        }
+    });
+    let mut worst: f64 = 0.0;
+    for (k, &s) in stations.iter().enumerate() {
+        let u = sums[k] / counts[k].max(1) as f64;
+        let theory = v * (6.2 / s).min(1.0);
+        println!(
+            "x/d = {s:.0}: u_c = {u:.2} m/s, round jet {theory:.2} m/s, ratio {:.2} ({} samples)",
+            u / theory,
+            counts[k]
+        );
+        worst = worst.max((u / theory - 1.0).abs());
+    }
+    let q = n.flow_m3_per_s;
+    println!(
+        "emitted {:.3} of Q t, {:.2e} m³ given up",
+        sim.emitted() as f64 * l0.powi(3) / (q * 0.15),
+        sim.nozzles[0].lost_m3
+    );
+    assert!(
+        worst < 0.25,
+        "centreline speed off by {:.0} %",
+        100.0 * worst
+    );
 }
