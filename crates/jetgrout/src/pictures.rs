@@ -4,7 +4,7 @@
 //! diameter against depth.
 
 use crate::plots::{self, Layer, Plot, PlotError, Series, Style};
-use crate::soilcrete::{Column, Plane, Tracker};
+use crate::soilcrete::{self, Column, Plane, Tracker};
 use mps::{Kind, Simulation};
 use std::path::{Path, PathBuf};
 
@@ -100,10 +100,7 @@ pub fn write<const D: usize>(
         .map(|a| sim.config.domain.max[a] - sim.config.domain.min[a])
         .fold(0.0, f64::max);
     let bar = scale_bar(extent);
-    let largest = column
-        .slices
-        .iter()
-        .max_by(|a, b| a.diameter_m.total_cmp(&b.diameter_m));
+    let largest = soilcrete::largest(&column.slices);
     let circle = |d: f64, what: &str| (axis[0], axis[1], 0.5 * d, format!("{what} {d:.3} m"));
     let mut written = Vec::new();
     let ground = spec.ground;

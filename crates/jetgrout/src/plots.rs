@@ -160,6 +160,15 @@ fn chart<'a, 'b>(
     Ok(chart)
 }
 
+/// Draws the series labels in a framed box in the upper right corner.
+fn legend<'b: 'a, 'a>(chart: &mut Chart<'a, 'b>) -> Result<(), DrawErr> {
+    let mut legend = chart.configure_series_labels();
+    legend.background_style(WHITE.mix(0.9)).border_style(BLACK);
+    legend.label_font(("sans-serif", 15));
+    legend.position(SeriesLabelPosition::UpperRight);
+    legend.draw()
+}
+
 /// Writes `plot` as a 900×600 PNG with mesh, axis labels and a legend box.
 /// Non-finite points and empty series are skipped and data outside fixed
 /// ranges is clipped; fails with [`PlotError::NoData`] if no finite point exists.
@@ -210,11 +219,7 @@ pub fn write_png(plot: &Plot, path: &Path) -> Result<(), PlotError> {
         });
     }
     if labelled {
-        let mut legend = chart.configure_series_labels();
-        legend.background_style(WHITE.mix(0.9)).border_style(BLACK);
-        legend.label_font(("sans-serif", 15));
-        legend.position(SeriesLabelPosition::UpperRight);
-        legend.draw().map_err(err)?;
+        legend(&mut chart).map_err(err)?;
     }
     area.present().map_err(err)
 }
@@ -363,11 +368,7 @@ pub fn write_section_png(
             )))
             .map_err(err)?;
     }
-    let mut legend = chart.configure_series_labels();
-    legend.background_style(WHITE.mix(0.9)).border_style(BLACK);
-    legend.label_font(("sans-serif", 15));
-    legend.position(SeriesLabelPosition::UpperRight);
-    legend.draw().map_err(err)?;
+    legend(&mut chart).map_err(err)?;
     area.present().map_err(err)
 }
 

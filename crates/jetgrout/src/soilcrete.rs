@@ -125,6 +125,13 @@ pub fn estimate(case: &Case) -> Option<Estimate> {
     })
 }
 
+/// The slice with the largest diameter.
+pub fn largest(slices: &[Slice]) -> Option<&Slice> {
+    slices
+        .iter()
+        .max_by(|a, b| a.diameter_m.total_cmp(&b.diameter_m))
+}
+
 /// Remembers where each ground particle started, to tell cut particles from uncut ones.
 pub struct Tracker {
     spec: ColumnSpec,
@@ -159,23 +166,18 @@ impl Tracker {
             |i: usize| p.kind[i] == Kind::Fluid && s.grout.contains(&(p.material[i] as usize));
         // Grout particles hashed on cells one mixing distance wide.
         let h = s.mixing_distance_m;
-        let cell = |x: &Vect<D>| -> Vec<i64> { x.iter().map(|c| (c / h).floor() as i64).collect() };
-        let mut grid: HashMap<Vec<i64>, Vec<usize>> = HashMap::new();
+        let cell = |x: &Vect<D>| -> [i64; D] { std::array::from_fn(|a| (x[a] / h).floor() as i64) };
+        let mut grid: HashMap<[i64; D], Vec<usize>> = HashMap::new();
         for i in (0..p.len()).filter(|&i| is_grout(i)) {
             grid.entry(cell(&p.position[i])).or_default().push(i);
         }
-        let mut offsets = vec![Vec::<i64>::new()];
-        for _ in 0..D {
-            offsets = offsets
-                .into_iter()
-                .flat_map(|o| (-1..=1).map(move |d| [o.clone(), vec![d]].concat()))
-                .collect();
-        }
         let mixed = |i: usize| {
             let c = cell(&p.position[i]);
-            offsets.iter().any(|o| {
-                let k: Vec<i64> = c.iter().zip(o).map(|(a, b)| a + b).collect();
-                grid.get(&k).is_some_and(|v| {
+            // The 3^D cells round particle i: digit a of k (base 3) offsets axis a.
+            (0..3usize.pow(D as u32)).any(|k| {
+                let key: [i64; D] =
+                    std::array::from_fn(|a| c[a] + (k / 3usize.pow(a as u32) % 3) as i64 - 1);
+                grid.get(&key).is_some_and(|v| {
                     v.iter()
                         .any(|&j| (p.position[j] - p.position[i]).norm() <= h)
                 })
@@ -258,9 +260,7 @@ impl Tracker {
                 }
             })
             .collect();
-        let largest = slices
-            .iter()
-            .max_by(|a, b| a.diameter_m.total_cmp(&b.diameter_m));
+        let largest = largest(&slices);
         let formed: Vec<&Slice> = slices
             .iter()
             .filter(|sl| sl.diameter_m > 2.0 * s.rod_radius_m + 2.0 * l0)

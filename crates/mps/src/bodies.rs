@@ -184,27 +184,6 @@ impl<const D: usize> Outlet<D> {
         }
     }
 
-    /// Moves the shape by `d` (its body's displacement over a step).
-    pub fn translate(&mut self, d: &Vect<D>) {
-        match &mut self.shape {
-            Shape::Box { min, max } => {
-                *min += d;
-                *max += d;
-            }
-            Shape::Cylinder { base, .. } => *base += d,
-            Shape::Ball { centre, .. } => *centre += d,
-            Shape::Mesh(m) => std::sync::Arc::make_mut(m).translate([d[0], d[1], d[2]]),
-            Shape::Tank {
-                inner_min,
-                inner_max,
-                ..
-            } => {
-                *inner_min += d;
-                *inner_max += d;
-            }
-        }
-    }
-
     /// Records one removed particle of `material`.
     pub fn count(&mut self, material: u16) {
         let m = material as usize;

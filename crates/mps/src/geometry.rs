@@ -80,6 +80,23 @@ impl<const D: usize> Shape<D> {
         }
     }
 
+    /// Moves the shape by `d`.
+    pub fn translate(&mut self, d: &Vect<D>) {
+        match self {
+            Shape::Box { min, max }
+            | Shape::Tank {
+                inner_min: min,
+                inner_max: max,
+                ..
+            } => {
+                *min += d;
+                *max += d;
+            }
+            Shape::Cylinder { base: c, .. } | Shape::Ball { centre: c, .. } => *c += d,
+            Shape::Mesh(m) => Arc::make_mut(m).translate([d[0], d[1], d[2]]),
+        }
+    }
+
     /// Bounding box (tank walls included); may extend to infinity for an open tank.
     pub fn bounds(&self, wall_thickness: f64) -> (Vect<D>, Vect<D>) {
         match self {
@@ -188,8 +205,9 @@ pub fn wall_depth(re_max: f64, spacing: f64) -> f64 {
 }
 
 /// Fills the regions on the lattice of spacing `l0`. Later fluid (and void) regions take
-/// precedence over earlier ones; walls take precedence over fluid. Wall particles within √D·l0 of open space
-/// become [`Kind::Wall`], deeper ones [`Kind::Dummy`] up to [`wall_depth`], the rest is dropped.
+/// precedence over earlier ones; walls take precedence over fluid. Wall particles within
+/// √D·l0 of open space become [`Kind::Wall`], deeper ones [`Kind::Dummy`] up to
+/// [`wall_depth`], the rest is dropped.
 /// Fluid regions that all fall inside walls or outside the domain are an error; no fluid
 /// region at all is not (the fluid may come from nozzles).
 pub fn fill<const D: usize>(

@@ -407,7 +407,7 @@ impl<const D: usize> Simulation<D> {
         // The rotation axes, and the outlets, move with their bodies.
         for o in self.outlets.iter_mut() {
             if let Some(b) = o.body {
-                o.translate(&(centres[b] - self.bodies[b].centre_m));
+                o.shape.translate(&(centres[b] - self.bodies[b].centre_m));
             }
         }
         for (b, c) in self.bodies.iter_mut().zip(centres) {
@@ -487,17 +487,11 @@ impl<const D: usize> Simulation<D> {
                 row.iter()
                     .any(|x| (p.position[j] - x).norm_squared() < clear * clear)
             };
+            let blockers: Vec<usize> = (0..p.len()).into_par_iter().filter(|&j| near(j)).collect();
             // A wall in the way makes the volume wait.
-            if (0..p.len())
-                .into_par_iter()
-                .any(|j| p.kind[j] != Kind::Fluid && near(j))
-            {
+            if blockers.iter().any(|&j| p.kind[j] != Kind::Fluid) {
                 continue;
             }
-            let blockers: Vec<usize> = (0..p.len())
-                .into_par_iter()
-                .filter(|&j| p.kind[j] == Kind::Fluid && near(j))
-                .collect();
             let carried = n.body.map(|b| &self.bodies[b]);
             let jet = |x: &Vect<D>| {
                 let mut u = dir * n.speed_m_per_s;
