@@ -2,6 +2,7 @@
 //! error is one message on stderr and exit code 2.
 
 mod bench;
+mod plot;
 mod soil;
 
 use clap::{Parser, Subcommand};
@@ -123,6 +124,8 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Chart columns of a CSV file (a run's column.csv, a UCT curve, a study table) as a PNG.
+    Plot(plot::PlotArgs),
     /// Measure particle-steps per second and PPE iterations on the dam-break cases.
     Bench {
         /// Only the smallest case of each dimension, few steps (a smoke test).
@@ -241,6 +244,7 @@ fn execute(command: Command) -> Result<(), String> {
             Ok(())
         }
         Command::Bench { quick } => bench::run(quick),
+        Command::Plot(a) => plot::plot(&a),
         Command::Uct { soil, args } => soil::run_uct(&soil, &args),
         Command::Spray { jet, json } => spray(&jet, json),
         Command::Estimate {
@@ -387,6 +391,12 @@ fn estimate(jet: &JetArgs, qu: &str, rod: &str, json: bool) -> Result<(), String
 fn run_case(case: &Case, args: &RunArgs) -> Result<(), String> {
     for w in &case.warnings {
         eprintln!("warning: {w}");
+    }
+    if let Some(r) = &case.reduction {
+        eprintln!(
+            "reduced model: jets {} times wider and slower (same momentum flux), time {} times shorter (same paths)",
+            r.jet_factor, r.time_factor
+        );
     }
     if let Some(s) = args.csv_every
         && !(s > 0.0 && s.is_finite())

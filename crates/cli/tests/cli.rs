@@ -172,3 +172,59 @@ fn bad_values_give_one_message_and_exit_code_2() {
         );
     }
 }
+
+#[test]
+fn plot_charts_csv_columns_and_names_a_missing_one() {
+    let dir = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("plot");
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = dir.join("t.csv");
+    std::fs::write(&csv, "f,a,b\n1,0.5,\n2,0.7,0.1\n4,,0.3\n").unwrap();
+    let png = dir.join("t.png");
+    let _ = std::fs::remove_file(&png);
+    let ok = jetgrout(&[
+        "plot",
+        csv.to_str().unwrap(),
+        "--x",
+        "f",
+        "--y",
+        "a,b",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert!(ok.status.success(), "{}", stderr(&ok));
+    let bytes = std::fs::read(&png).unwrap();
+    assert_eq!(&bytes[1..4], b"PNG");
+    let missing = jetgrout(&[
+        "plot",
+        csv.to_str().unwrap(),
+        "--x",
+        "f",
+        "--y",
+        "c",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(missing.status.code(), Some(2));
+    assert!(
+        stderr(&missing).contains("no column \"c\" (columns: f, a, b)"),
+        "{}",
+        stderr(&missing)
+    );
+    std::fs::write(&csv, "f,a\n1,x\n").unwrap();
+    let bad = jetgrout(&[
+        "plot",
+        csv.to_str().unwrap(),
+        "--x",
+        "f",
+        "--y",
+        "a",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(
+        stderr(&bad).contains("row 2, column \"a\": \"x\" is not a number"),
+        "{}",
+        stderr(&bad)
+    );
+}

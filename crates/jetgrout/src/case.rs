@@ -2,6 +2,7 @@
 //! its line. See docs/case-file.md for every key.
 
 use crate::library;
+use crate::reduction::{MIN_DYNAMIC_PRESSURE_OVER_YIELD, Reduction};
 use crate::soilcrete::{ColumnSpec, Plane};
 use crate::units::{Dimension, Quantity, to_si};
 use mps::Rheology;
@@ -60,6 +61,14 @@ struct RawCase {
     #[serde(rename = "stage", default)]
     stages: Vec<Spanned<RawStage>>,
     column: Option<Spanned<RawColumn>>,
+    reduction: Option<Spanned<RawReduction>>,
+}
+
+#[derive(Deserialize, Debug)]
+#[serde(deny_unknown_fields)]
+struct RawReduction {
+    jet: Option<Spanned<f64>>,
+    time: Option<Spanned<f64>>,
 }
 
 #[derive(Deserialize, Debug)]
@@ -357,6 +366,9 @@ pub struct Case {
     pub stages: Vec<StageSpec>,
     /// How to find and measure the soilcrete column (`[column]`), if the case makes one.
     pub column: Option<ColumnSpec>,
+    /// The reduced model (`[reduction]`), already applied to the nozzles, stages, bodies and
+    /// times above; `None` for a faithful case.
+    pub reduction: Option<Reduction>,
     /// Legal but doubtful settings, for the user to read (the CLI prints them).
     pub warnings: Vec<String>,
 }
@@ -888,7 +900,7 @@ impl Case {
                 .map_or(0..0, |m| m.density.span());
             return c.err("materials", span, format!("fluid densities range from {lo} to {hi} kg/m³; a ratio above 20 is beyond this pressure solver"));
         }
-        Ok(Case {
+        let mut case = Case {
             name: raw.name.unwrap_or_else(|| source_name.to_string()),
             description: raw.description.unwrap_or_default(),
             dimension,
@@ -922,8 +934,92 @@ impl Case {
             bodies,
             stages,
             column,
-        })
+            reduction: None,
+        };
+        if let Some(r) = &raw.reduction {
+            read_reduction(&c, r, &mut case)?;
+        }
+        Ok(case)
     }
+}
+
+/// Reads `[reduction]`, applies it, and checks that the reduced grout jets can still cut
+/// the ground (see [`crate::reduction`]).
+fn read_reduction(
+    c: &Checker,
+    r: &Spanned<RawReduction>,
+    case: &mut Case,
+) -> Result<(), CaseError> {
+    let factor = |key: &str, f: &Option<Spanned<f64>>| match f {
+        None => Ok(1.0),
+        Some(v) if *v.get_ref() >= 1.0 && v.get_ref().is_finite() => Ok(*v.get_ref()),
+        Some(v) => c.err(
+            key,
+            v.span(),
+            format!("must be a number ≥ 1 (1: faithful), got {}", v.get_ref()),
+        ),
+    };
+    let reduction = Reduction {
+        jet_factor: factor("reduction.jet", &r.get_ref().jet)?,
+        time_factor: factor("reduction.time", &r.get_ref().time)?,
+    };
+    reduction.apply(case);
+    case.reduction = Some(reduction);
+    let Some(col) = &case.column else {
+        return Ok(());
+    };
+    let Rheology::Bingham {
+        yield_stress_pa, ..
+    } = case.materials[col.ground].rheology
+    else {
+        return Ok(());
+    };
+    let jets = case
+        .stages
+        .iter()
+        .filter_map(|st| st.spray.as_ref().map(|sp| (sp.material, sp.speed_m_per_s)))
+        .chain(
+            case.nozzles
+                .iter()
+                .filter(|n| n.body == Some(col.body))
+                .map(|n| (n.material, n.speed_m_per_s)),
+        );
+    let span = r.get_ref().jet.as_ref().map_or(r.span(), |j| j.span());
+    for (material, speed) in jets {
+        let m = &case.materials[material];
+        let dynamic_pa = 0.5 * m.density_kg_per_m3 * speed * speed;
+        let limit =
+            |ratio: f64| reduction.jet_factor * (dynamic_pa / (ratio * yield_stress_pa)).sqrt();
+        let what = format!(
+            "reduction.jet = {}: the reduced {} jet ({speed:.2} m/s, ρv²/2 = {:.1} kPa)",
+            reduction.jet_factor,
+            m.name,
+            dynamic_pa / 1e3
+        );
+        if dynamic_pa <= yield_stress_pa {
+            return c.err(
+                "reduction.jet",
+                span,
+                format!(
+                    "{what} cannot cut the ground (yield value {:.1} kPa); use at most {:.1}",
+                    yield_stress_pa / 1e3,
+                    limit(1.0)
+                ),
+            );
+        }
+        if dynamic_pa < MIN_DYNAMIC_PRESSURE_OVER_YIELD * yield_stress_pa {
+            let warning = format!(
+                "{}: {what} is under {MIN_DYNAMIC_PRESSURE_OVER_YIELD} times the ground's yield value ({:.1} kPa): its potential core is more than half its reach, where the reduction is not exact; at most {:.1} keeps it",
+                c.name,
+                yield_stress_pa / 1e3,
+                limit(MIN_DYNAMIC_PRESSURE_OVER_YIELD)
+            );
+            if !case.warnings.contains(&warning) {
+                case.warnings.push(warning);
+            }
+        }
+    }
+    Ok(())
 }
 
 /// The ground's bounding box: the boxes of its fluid regions.

@@ -48,6 +48,14 @@ pub const CASES: &[(&str, &str)] = &[
         "jet-cutting-2d",
         include_str!("../../../cases/jet-cutting-2d.toml"),
     ),
+    (
+        "paper-table1",
+        include_str!("../../../cases/paper-table1.toml"),
+    ),
+    (
+        "paper-table1-faithful",
+        include_str!("../../../cases/paper-table1-faithful.toml"),
+    ),
 ];
 
 /// The case `jetgrout run` runs without arguments.

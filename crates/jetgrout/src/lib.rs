@@ -8,6 +8,7 @@ pub mod guideline;
 pub mod library;
 pub mod pictures;
 pub mod plots;
+pub mod reduction;
 pub mod run;
 pub mod soilcrete;
 pub mod spray;

@@ -341,8 +341,10 @@ pub struct Summary {
     pub column_height_m: Option<f64>,
     /// The whole measurement (slices, volume, mud discharged).
     pub column: Option<Column>,
-    /// The analytical estimate of the column beside it.
+    /// The analytical estimate of the column beside it (of the real jet, in a reduced case).
     pub estimate: Option<Estimate>,
+    /// The reduced model the case ran in (`[reduction]`), if any.
+    pub reduction: Option<crate::reduction::Reduction>,
     /// The pictures written.
     pub pictures: Vec<String>,
 }
@@ -611,6 +613,7 @@ fn run_dim<const D: usize>(
         column_height_m: column.as_ref().map(|c| c.column_height_m),
         column,
         estimate: soilcrete::estimate(case),
+        reduction: case.reduction,
         pictures,
     };
     let path = opts.out_dir.join("summary.json");

@@ -113,6 +113,11 @@ pub fn estimate(case: &Case) -> Option<Estimate> {
     let (material, speed) = from_stages
         .chain(from_nozzles)
         .max_by(|a, b| a.1.total_cmp(&b.1))?;
+    // The estimate is of the real jet, whatever the model reduces (crate::reduction).
+    let (diameter_m, speed) = match &case.reduction {
+        Some(r) => r.faithful_jet(diameter_m, speed),
+        None => (diameter_m, speed),
+    };
     let rho = case.materials[material].density_kg_per_m3;
     let spray = Spray::from_nozzle(0.5 * rho * speed * speed, rho, diameter_m, 1).ok()?;
     let reach = spray.reach_m(tau);

@@ -243,14 +243,22 @@ fn process_schedule_moves_the_rod_and_switches_the_spray() {
     assert!((emitted - 1.0).abs() < 0.01, "emitted {emitted}");
 }
 
-/// Runs `jet-cutting-2d` in the guideline ground of strength `qu_pa`; returns the run's
-/// measured column and the analytical estimate.
-fn cut(qu_pa: f64) -> (Column, Estimate) {
+/// Runs `jet-cutting-2d` in the guideline ground of strength `qu_pa`, its nozzle (3.5 mm)
+/// at the jet pressure `pressure_pa`; returns the run's measured column and the analytical
+/// estimate.
+fn cut(qu_pa: f64, pressure_pa: f64) -> (Column, Estimate) {
     let mut c = case("jet-cutting-2d");
     let ground = c.column.as_ref().unwrap().ground;
     c.materials[ground].rheology = guideline_soil(qu_pa).unwrap();
-    let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
-        .join(format!("jet-cutting-{:.0}kPa", qu_pa / 1e3));
+    let nozzle = &mut c.nozzles[0];
+    let rho = c.materials[nozzle.material].density_kg_per_m3;
+    nozzle.speed_m_per_s = (2.0 * pressure_pa / rho).sqrt();
+    nozzle.flow_m3_per_s = nozzle.speed_m_per_s * nozzle.diameter_m;
+    let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!(
+        "jet-cutting-{:.0}kPa-{:.0}MPa",
+        qu_pa / 1e3,
+        pressure_pa / 1e6
+    ));
     let opts = RunOptions {
         out_dir: out,
         csv_every_s: None,
@@ -258,8 +266,9 @@ fn cut(qu_pa: f64) -> (Column, Estimate) {
     let s = run(&c, &opts, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
     let (col, est) = (s.column.unwrap(), s.estimate.unwrap());
     println!(
-        "qu {:.0} kPa: diameter {:.3} m (mean {:.3} m), estimate {:.3} m; {} soilcrete particles; mud {:?}; {:.0} s",
+        "qu {:.0} kPa, {:.0} MPa: diameter {:.3} m (mean {:.3} m), estimate {:.3} m; {} soilcrete particles; mud {:?}; {:.0} s",
         qu_pa / 1e3,
+        pressure_pa / 1e6,
         col.column_diameter_m,
         col.mean_diameter_m,
         est.column_diameter_m,
@@ -279,39 +288,89 @@ fn cut_radius(col: &Column) -> f64 {
 /// compressed to 600 rpm; docs/verification-jet.md). Halving qu cuts deeper and doubling it
 /// less, as the estimate says: the cut radius grows at least by the estimate's factor √2
 /// (minus 10 %) when qu is halved, and shrinks by at least as much when qu is doubled.
+/// Likewise for the jet pressure, halved and doubled with the nozzle kept at 3.5 mm (the
+/// reach grows with the jet velocity, ∝ √P).
 #[test]
-fn rotating_jet_cuts_deeper_in_weaker_ground() {
-    let radii: Vec<(f64, f64)> = [30e3, 60e3, 120e3]
-        .into_iter()
-        .map(|qu| {
-            let (col, est) = cut(qu);
-            (cut_radius(&col), est.reach_m)
-        })
-        .collect();
+fn rotating_jet_cuts_deeper_in_weaker_ground_and_at_higher_pressure() {
+    let radius = |qu: f64, p: f64| {
+        let (col, est) = cut(qu, p);
+        (cut_radius(&col), est.reach_m)
+    };
+    let base = radius(60e3, 18e6);
+    let by_qu = [radius(30e3, 18e6), base, radius(120e3, 18e6)];
+    let by_pressure = [radius(60e3, 9e6), base, radius(60e3, 36e6)];
+    let rows = |xs: [f64; 3], radii: &[(f64, f64); 3]| -> Vec<Vec<f64>> {
+        xs.iter()
+            .zip(radii)
+            .map(|(x, (r, e))| vec![*x, *r, *e])
+            .collect()
+    };
     save_csv(
         "jet_cutting_qu.csv",
         "qu_kpa,cut_radius_m,estimated_reach_m",
-        &[30.0, 60.0, 120.0]
-            .iter()
-            .zip(&radii)
-            .map(|(q, (r, e))| vec![*q, *r, *e])
-            .collect::<Vec<_>>(),
+        &rows([30.0, 60.0, 120.0], &by_qu),
+    );
+    save_csv(
+        "jet_cutting_pressure.csv",
+        "pressure_mpa,cut_radius_m,estimated_reach_m",
+        &rows([9.0, 18.0, 36.0], &by_pressure),
     );
     let factor = 0.9 * 2f64.sqrt();
-    assert!(radii[0].0 > factor * radii[1].0, "{radii:?}");
-    assert!(radii[1].0 > factor * radii[2].0, "{radii:?}");
+    assert!(by_qu[0].0 > factor * by_qu[1].0, "{by_qu:?}");
+    assert!(by_qu[1].0 > factor * by_qu[2].0, "{by_qu:?}");
+    assert!(
+        by_pressure[1].0 > factor * by_pressure[0].0,
+        "{by_pressure:?}"
+    );
+    assert!(
+        by_pressure[2].0 > factor * by_pressure[1].0,
+        "{by_pressure:?}"
+    );
 }
 
 /// The cut radius against the turbulent-jet estimate (reach where ρu²/2 falls to τy).
 #[test]
 #[ignore = "fails: in 60 kPa ground one revolution at 600 rpm cuts 0.091 m against the estimate's 0.532 m (-83 %); slower rotation cuts more; 1 minute; see docs/verification-jet.md"]
 fn rotating_jet_cut_radius_matches_the_estimate() {
-    let (col, est) = cut(60e3);
+    let (col, est) = cut(60e3, 18e6);
     let r = cut_radius(&col);
     assert!(
         (r / est.reach_m - 1.0).abs() < 0.25,
         "cut {r} m, estimate {} m",
         est.reach_m
+    );
+}
+
+/// The momentum-equivalent jet of `[reduction]` (4 times wider and slower, same ρQv) against
+/// the real jet, on the slab at 600 rpm: the cut radius within 10 % (issue 6).
+#[test]
+#[ignore = "fails: the jet 4 times wider and slower cuts 0.073 m against the real jet's 0.099 m (-26 %), and it gives up 89 % of its volume, blocked by the ground; 3 minutes; see docs/verification-jet.md"]
+fn reduced_jet_cuts_as_deep_as_the_real_one() {
+    let run_with = |jet_factor: f64| {
+        let mut c = case("jet-cutting-2d");
+        let r = jetgrout::reduction::Reduction {
+            jet_factor,
+            time_factor: 1.0,
+        };
+        r.apply(&mut c);
+        c.reduction = Some(r);
+        let opts = RunOptions {
+            out_dir: std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
+                .join(format!("jet-cutting-reduced-{jet_factor}")),
+            csv_every_s: None,
+        };
+        let s = run(&c, &opts, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
+        let col = s.column.unwrap();
+        println!(
+            "jet factor {jet_factor}: diameter {:.3} m (mean {:.3} m), given up {:.4} m²",
+            col.column_diameter_m, col.mean_diameter_m, s.nozzle_volume_lost_m3
+        );
+        cut_radius(&col)
+    };
+    let (real, reduced) = (run_with(1.0), run_with(4.0));
+    assert!(
+        (reduced / real - 1.0).abs() < 0.1,
+        "reduced {reduced} m, real {real} m"
     );
 }
 
