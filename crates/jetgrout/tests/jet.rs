@@ -330,7 +330,7 @@ fn rotating_jet_cuts_deeper_in_weaker_ground_and_at_higher_pressure() {
 
 /// The cut radius against the turbulent-jet estimate (reach where ρu²/2 falls to τy).
 #[test]
-#[ignore = "fails: in 60 kPa ground one revolution at 600 rpm cuts 0.091 m against the estimate's 0.532 m (-83 %); slower rotation cuts more; 1 minute; see docs/verification-jet.md"]
+#[ignore = "fails: in 60 kPa ground one revolution at 600 rpm cuts 0.094 m against the estimate's 0.532 m (-82 %); slower rotation cuts more; 1 minute; see docs/verification-jet.md"]
 fn rotating_jet_cut_radius_matches_the_estimate() {
     let (col, est) = cut(60e3, 18e6);
     let r = cut_radius(&col);
