@@ -160,7 +160,7 @@ flow = 0.5425
             slow.warnings
         );
         let err = Case::from_toml(
-            &format!("{}", include_str!("../../../cases/jet-cutting-2d.toml"))
+            &include_str!("../../../cases/jet-cutting-2d.toml")
                 .replace("[column]", "[reduction]\njet = 30\n\n[column]"),
             "test",
         )
