@@ -485,3 +485,36 @@ fn free_jet_3d_centreline_decay() {
         100.0 * worst
     );
 }
+
+/// The paper's case in 3D (`paper-table1`, reduced) starts as scheduled: its first 20 ms of
+/// model time (0.4 s of the real boring) bore the rod down at 20 × 1.5 m/min, stably, and
+/// the outputs are written (no soilcrete yet, so no pictures: the 3D pictures are tested in
+/// `soilcrete`). The whole run (50 minutes) is measured in docs/verification-jet.md.
+#[test]
+fn paper_case_starts_boring_in_3d() {
+    let mut c = case("paper-table1");
+    assert!((c.end_time_s - 79.0 / 20.0).abs() < 1e-12);
+    c.end_time_s = 0.02;
+    let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("paper-table1");
+    let opts = RunOptions {
+        out_dir: out.clone(),
+        csv_every_s: None,
+    };
+    let s = run(&c, &opts, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(s.status, "completed");
+    let r = s.reduction.unwrap();
+    assert_eq!((r.jet_factor, r.time_factor), (10.0, 20.0));
+    let rod_z = s.bodies[0].centre_m[2];
+    let bored = 0.7 - rod_z;
+    assert!(
+        (bored - 20.0 * 1.5 / 60.0 * 0.02).abs() < 1e-9,
+        "bored {bored} m"
+    );
+    for f in ["column.csv", "final.csv", "vtk/particles.pvd"] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    println!(
+        "paper-table1, 20 ms: {} particles, {} steps in {:.0} s, {} emitted",
+        s.particles, s.steps, s.wall_time_s, s.emitted_particles
+    );
+}
