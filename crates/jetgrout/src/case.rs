@@ -964,7 +964,6 @@ fn read_reduction(
         time_factor: factor("reduction.time", &r.get_ref().time)?,
     };
     reduction.apply(case);
-    case.reduction = Some(reduction);
     let Some(col) = &case.column else {
         return Ok(());
     };
@@ -974,16 +973,7 @@ fn read_reduction(
     else {
         return Ok(());
     };
-    let jets = case
-        .stages
-        .iter()
-        .filter_map(|st| st.spray.as_ref().map(|sp| (sp.material, sp.speed_m_per_s)))
-        .chain(
-            case.nozzles
-                .iter()
-                .filter(|n| n.body == Some(col.body))
-                .map(|n| (n.material, n.speed_m_per_s)),
-        );
+    let jets: Vec<(usize, f64)> = crate::soilcrete::rod_jets(case, col.body).collect();
     let span = r.get_ref().jet.as_ref().map_or(r.span(), |j| j.span());
     for (material, speed) in jets {
         let m = &case.materials[material];

@@ -32,8 +32,10 @@ pub struct Reduction {
 pub const MIN_DYNAMIC_PRESSURE_OVER_YIELD: f64 = 4.0;
 
 impl Reduction {
-    /// Applies the reduction to a case read with real values.
+    /// Applies the reduction to a case read with real values, and records it in
+    /// `case.reduction`.
     pub fn apply(&self, case: &mut Case) {
+        case.reduction = Some(*self);
         let (fj, ft) = (self.jet_factor, self.time_factor);
         case.end_time_s /= ft;
         case.vtk_every_s = case.vtk_every_s.map(|t| t / ft);

@@ -99,19 +99,14 @@ pub fn estimate(case: &Case) -> Option<Estimate> {
         } => yield_stress_pa,
         Rheology::Newtonian { .. } => return None,
     };
-    let on_rod = case.nozzles.iter().filter(|n| n.body == Some(spec.body));
-    let diameter_m = on_rod.clone().map(|n| n.diameter_m).fold(0.0, f64::max);
-    let from_stages = case
-        .stages
+    let diameter_m = case
+        .nozzles
         .iter()
-        .filter_map(|st| st.spray.as_ref())
-        .filter(|sp| spec.grout.contains(&sp.material))
-        .map(|sp| (sp.material, sp.speed_m_per_s));
-    let from_nozzles = on_rod
-        .filter(|n| spec.grout.contains(&n.material))
-        .map(|n| (n.material, n.speed_m_per_s));
-    let (material, speed) = from_stages
-        .chain(from_nozzles)
+        .filter(|n| n.body == Some(spec.body))
+        .map(|n| n.diameter_m)
+        .fold(0.0, f64::max);
+    let (material, speed) = rod_jets(case, spec.body)
+        .filter(|(m, _)| spec.grout.contains(m))
         .max_by(|a, b| a.1.total_cmp(&b.1))?;
     // The estimate is of the real jet, whatever the model reduces (crate::reduction).
     let (diameter_m, speed) = match &case.reduction {
@@ -128,6 +123,22 @@ pub fn estimate(case: &Case) -> Option<Estimate> {
         reach_m: reach,
         column_diameter_m: 2.0 * spec.rod_radius_m + 2.0 * reach,
     })
+}
+
+/// The jets a rod sprays, as (material, speed): those of the spraying stages and those the
+/// nozzles mounted on `body` have of their own.
+pub fn rod_jets(case: &Case, body: usize) -> impl Iterator<Item = (usize, f64)> + '_ {
+    let stages = case
+        .stages
+        .iter()
+        .filter_map(|st| st.spray.as_ref())
+        .map(|sp| (sp.material, sp.speed_m_per_s));
+    let nozzles = case
+        .nozzles
+        .iter()
+        .filter(move |n| n.body == Some(body))
+        .map(|n| (n.material, n.speed_m_per_s));
+    stages.chain(nozzles)
 }
 
 /// The slice with the largest diameter.

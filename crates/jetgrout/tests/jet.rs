@@ -348,12 +348,11 @@ fn rotating_jet_cut_radius_matches_the_estimate() {
 fn reduced_jet_cuts_as_deep_as_the_real_one() {
     let run_with = |jet_factor: f64| {
         let mut c = case("jet-cutting-2d");
-        let r = jetgrout::reduction::Reduction {
+        jetgrout::reduction::Reduction {
             jet_factor,
             time_factor: 1.0,
-        };
-        r.apply(&mut c);
-        c.reduction = Some(r);
+        }
+        .apply(&mut c);
         let opts = RunOptions {
             out_dir: std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
                 .join(format!("jet-cutting-reduced-{jet_factor}")),
