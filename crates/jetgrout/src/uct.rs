@@ -4,7 +4,10 @@
 //! two rigid platens, each a moving body of the engine ([`mps::bodies`]). The bottom platen is
 //! fixed; the top one moves down at the constant speed ε̇·H0. The axial stress is the force
 //! of the specimen on the top platen divided by the area corrected for strain, A0/(1 − ε)
-//! (constant volume), with A0 = V0/H0 the volume of the specimen's particles over its height.
+//! (constant volume), with A0 the nominal area (πD²/4, or D per metre in plane strain). The
+//! free-surface particles have p = 0, which puts the traction-free surface at their centres
+//! (as the hydrostatic tank's pressure is ρg times the depth below its surface particles), so
+//! the specimen is built with its outermost particle centres on the nominal diameter.
 //! qu is the peak stress after the first 0.5 % of strain (the start-up), or the stress at 15 %
 //! strain if there is none; the test stops as JIS A 1216 says: at 15 % strain, 2 % of strain
 //! past the peak, or when the load has fallen to 2/3 of the peak.
@@ -16,7 +19,8 @@
 
 use crate::guideline::SoilParameters;
 use mps::geometry::{self, Region, Role, Shape};
-use mps::terms::pressure::WallPressure;
+use mps::terms::pressure::{PressureGradient, WallPressure};
+use mps::terms::viscosity::ViscousForm;
 use mps::{
     Body, Config, Domain, Kind, Material, NO_BODY, Rheology, ShearRateInvariant, Simulation,
     StepError, Vect,
@@ -45,6 +49,9 @@ pub struct UctSettings {
     pub max_strain: f64,
     pub density_kg_per_m3: f64,
     pub invariant: ShearRateInvariant,
+    /// The viscous operator (docs/verification-uct.md: the Laplacian form carries only half
+    /// the viscous stress of a pure strain).
+    pub viscous_form: ViscousForm,
 }
 
 impl Default for UctSettings {
@@ -61,6 +68,7 @@ impl Default for UctSettings {
             max_strain: 0.15,
             density_kg_per_m3: 1600.0,
             invariant: ShearRateInvariant::Tresca,
+            viscous_form: ViscousForm::Stress,
         }
     }
 }
@@ -117,6 +125,16 @@ pub enum UctError {
 }
 
 impl UctSettings {
+    /// The specimen's nominal cross-section: πD²/4 for the cylinder, D (m² per metre of
+    /// depth) in plane strain.
+    pub fn nominal_area_m2(&self) -> f64 {
+        if self.dimension == 2 {
+            self.diameter_m
+        } else {
+            0.25 * std::f64::consts::PI * self.diameter_m.powi(2)
+        }
+    }
+
     /// Checks the settings; names the first bad one.
     pub fn check(&self) -> Result<(), UctError> {
         let bad = |what: &str, v: f64| {
@@ -194,14 +212,18 @@ fn build<const D: usize>(
     let thickness = geometry::wall_depth(re_max, l0).ceil() * l0;
     // The platens reach a radius beyond the specimen for the barrelling of large strains.
     let reach = 1.6 * r + 2.0 * l0;
-    let mut lo = Vect::<D>::repeat(-reach);
-    let mut hi = Vect::<D>::repeat(reach);
+    // The lattice points lie at (k + 1/2) l0; an axis through one of them puts particle
+    // centres on the nominal surface when the radius is a multiple of l0.
+    let mut base = Vect::<D>::repeat(0.5 * l0);
+    base[D - 1] = 0.0;
+    let mut lo = base.add_scalar(-reach);
+    let mut hi = base.add_scalar(reach);
     lo[D - 1] = -thickness;
     hi[D - 1] = h + thickness;
     let domain = Domain::<D>::new(lo, hi);
     let platen = |z0: f64, body: u16| {
-        let mut min = Vect::<D>::repeat(-reach);
-        let mut max = Vect::<D>::repeat(reach);
+        let mut min = base.add_scalar(-reach);
+        let mut max = base.add_scalar(reach);
         min[D - 1] = z0;
         max[D - 1] = z0 + thickness;
         Region {
@@ -211,14 +233,13 @@ fn build<const D: usize>(
             body,
         }
     };
-    let base = Vect::<D>::zeros();
     let mut axis = Vect::<D>::zeros();
     axis[D - 1] = 1.0;
     let specimen = Region {
         shape: Shape::Cylinder {
             base,
             axis,
-            radius: r,
+            radius: r + 0.5 * l0,
             height: h,
         },
         role: Role::Fluid,
@@ -228,13 +249,22 @@ fn build<const D: usize>(
     let regions = [platen(-thickness, BOTTOM), platen(h, TOP), specimen];
     let particles = geometry::fill(&domain, l0, re_max, &regions)
         .map_err(|e| UctError::Setup(e.to_string()))?;
-    let specimen_volume = particles.count(Kind::Fluid) as f64 * l0.powi(D as i32);
     config.domain = domain;
     config.max_time_step_s = s.strain_per_step / s.strain_rate_per_s;
     config.shear_rate_invariant = s.invariant;
+    config.viscous_form = s.viscous_form;
     // Viscous stresses, not inertia, set the pressure here (see the pressure module), and the
     // platens' pressures follow the specimen's.
+    // The stress form carries the viscous traction at the surface and the platens itself, so
+    // the surface pressure is 0 and the gradient is the corrected one (docs/verification-uct.md:
+    // a Newtonian block then converges to 3ηε̇ and 4ηε̇ as l0 → 0).
     config.pressure.incremental = true;
+    config.pressure.viscous_surface_pressure = s.viscous_form == ViscousForm::Laplacian;
+    config.pressure.gradient = if s.viscous_form == ViscousForm::Laplacian {
+        PressureGradient::MinimumPressure
+    } else {
+        PressureGradient::Corrected
+    };
     config.pressure.wall_pressure = WallPressure::Extrapolated;
     config.viscosity = mps::simulation::ViscosityScheme::Implicit(mps::solve::SolverSettings {
         relative_tolerance: 1e-8,
@@ -251,7 +281,7 @@ fn build<const D: usize>(
         Body::new("bottom platen", Vect::<D>::zeros()),
         Body::new("top platen", top),
     ]);
-    Ok((sim, specimen_volume / h))
+    Ok((sim, s.nominal_area_m2()))
 }
 
 /// Runs the test on `soil`; `progress(strain, stress_pa)` is called after every step.

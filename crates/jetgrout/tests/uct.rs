@@ -19,26 +19,30 @@ fn plane_strain() -> UctSettings {
     }
 }
 
-/// Compresses a Newtonian block of the ground's rigid viscosity to 2 % strain; returns the
-/// final stress over the analytical 4ηε̇ (plane strain) or 3ηε̇ (cylinder) at the current
-/// rate, and the platens' load difference over the specimen's weight.
-fn newtonian_block(dimension: usize) -> (f64, f64) {
+/// Compresses a Newtonian block of the ground's rigid viscosity to 2 % strain at spacing
+/// `spacing_m`; returns the final stress over the analytical 4ηε̇ (plane strain) or 3ηε̇
+/// (cylinder) at the current rate, and the platens' load difference over the specimen's
+/// weight.
+fn newtonian_block(dimension: usize, spacing_m: f64) -> (f64, f64) {
     let law = Rheology::Newtonian {
         viscosity_pa_s: 7e7,
     };
     let s = UctSettings {
         dimension,
         max_strain: 0.02,
+        spacing_m,
         ..UctSettings::default()
     };
     let r = uct::run(&law, &s, |_, _| {}).unwrap();
     let last = r.curve.last().unwrap();
     let rate = s.strain_rate_per_s / (1.0 - last.strain);
     let analytical = uct::homogeneous_stress_pa(&law, rate, dimension, ShearRateInvariant::Tresca);
-    let weight = s.density_kg_per_m3 * 9.81 * s.height_m;
+    let volume = r.specimen_particles as f64 * s.spacing_m.powi(dimension as i32);
+    let weight = s.density_kg_per_m3 * 9.81 * volume / s.nominal_area_m2();
     let balance = (last.bottom_stress_pa - last.stress_pa) / weight;
     println!(
-        "Newtonian 7e7 Pa·s, {dimension}D: {:.2} kPa against {:.2} kPa ({:.3}); bottom − top = {:.3} kPa against ρgH = {:.3} kPa",
+        "Newtonian 7e7 Pa·s, {dimension}D, {} mm: {:.2} kPa against {:.2} kPa ({:.3}); bottom − top = {:.3} kPa against ρgH = {:.3} kPa",
+        spacing_m * 1e3,
         last.stress_pa / 1e3,
         analytical / 1e3,
         last.stress_pa / analytical,
@@ -52,23 +56,28 @@ fn newtonian_block(dimension: usize) -> (f64, f64) {
 /// and the two platens' loads differ by the specimen's weight within 10 %.
 #[test]
 fn newtonian_block_carries_the_analytical_stress_plane_strain() {
-    let (ratio, balance) = newtonian_block(2);
+    let (ratio, balance) = newtonian_block(2, 0.005);
     assert!((ratio - 1.0).abs() < 0.05, "stress ratio {ratio:.3}");
     assert!((balance - 1.0).abs() < 0.10, "force balance {balance:.3}");
 }
 
-/// Cylinder: the load is the analytical 3ηε̇ within 5 %.
+/// Cylinder: the load converges to the analytical 3ηε̇. At 2.5 mm (20 particles across) it
+/// is within 5 %, and closer than at the default 5 mm; the platens balance the weight.
 #[test]
-#[ignore = "fails: the cylinder carries 0.666 of 3ηε̇ (the pressure at the no-slip platens is about half of the 3ηε̇ it needs); see docs/verification-uct.md"]
 fn newtonian_block_carries_the_analytical_stress_cylinder() {
-    let (ratio, balance) = newtonian_block(3);
+    let (coarse, _) = newtonian_block(3, 0.005);
+    let (fine, balance) = newtonian_block(3, 0.0025);
     assert!((balance - 1.0).abs() < 0.10, "force balance {balance:.3}");
-    assert!((ratio - 1.0).abs() < 0.05, "stress ratio {ratio:.3}");
+    assert!((fine - 1.0).abs() < 0.05, "stress ratio {fine:.3} at 2.5 mm");
+    assert!(
+        (fine - 1.0).abs() < (coarse - 1.0).abs(),
+        "no convergence: {coarse:.3} at 5 mm, {fine:.3} at 2.5 mm"
+    );
 }
 
-/// Runs the five soils of the paper with the guideline's parameters in `dimension`; returns
-/// the worst |simulated/target − 1| and writes the table and the curves.
-fn five_soils(dimension: usize) -> f64 {
+/// Runs the five soils of the paper with the guideline's parameters in `dimension` at
+/// `spacing_m`; returns the worst |simulated/target − 1| and writes the table and the curves.
+fn five_soils(dimension: usize, spacing_m: f64) -> f64 {
     let soils = [25.8e3, 39.5e3, 61.55e3, 100e3, 366.19e3];
     let mut rows = Vec::new();
     let mut series = Vec::new();
@@ -77,6 +86,7 @@ fn five_soils(dimension: usize) -> f64 {
         let law = uct::guideline_soil(qu).unwrap();
         let s = UctSettings {
             dimension,
+            spacing_m,
             ..UctSettings::default()
         };
         let r = uct::run(&law, &s, |_, _| {}).unwrap();
@@ -128,18 +138,20 @@ fn five_soils(dimension: usize) -> f64 {
     worst
 }
 
-/// The five soils of the paper, plane strain: within 10 % of the target.
+/// The five soils of the paper, plane strain: within 10 % of the target. Plane strain is
+/// cheap, so it runs at 1.25 mm (40 particles across): at 5 mm the weakest soil carries
+/// 0.899 qu, at 1.25 mm 0.912 (docs/verification-uct.md).
 #[test]
 fn five_soils_with_the_guideline_plane_strain() {
-    let worst = five_soils(2);
+    let worst = five_soils(2, 0.00125);
     assert!(worst < 0.10, "worst soil off by {:.1} %", 100.0 * worst);
 }
 
-/// The five soils of the paper, 50 × 100 mm cylinder: within 10 % of the target.
+/// The five soils of the paper, 50 × 100 mm cylinder at the default 5 mm: within 10 % of
+/// the target.
 #[test]
-#[ignore = "fails: the cylinder carries 0.70–0.72 qu at 5 mm (at 5 % strain: 0.62 at 5 mm, 0.65 at 2.5 mm); see docs/verification-uct.md"]
 fn five_soils_with_the_guideline_cylinder() {
-    let worst = five_soils(3);
+    let worst = five_soils(3, 0.005);
     assert!(worst < 0.10, "worst soil off by {:.1} %", 100.0 * worst);
 }
 

@@ -29,6 +29,9 @@ pub struct Kernel {
     pub n0_lap: f64,
     /// λ = Σ r² w / Σ w at `re_lap` (m²).
     pub lambda: f64,
+    /// The shear moment Σ r² w e_x² e_y² at `re_lap` (m², e = r/|r|), which normalises the
+    /// stress form of the viscous term ([`Kernel::stress_coefficient`]).
+    pub shear_moment_m2: f64,
     /// Neighbour count within `re_n` on the full lattice.
     pub neighbours0: usize,
     pub dim: usize,
@@ -40,8 +43,8 @@ impl Kernel {
     pub fn new(dim: usize, spacing_m: f64, re_n_ratio: f64, re_lap_ratio: f64) -> Self {
         let re_n = re_n_ratio * spacing_m;
         let re_lap = re_lap_ratio * spacing_m;
-        let (n0, _, neighbours0) = lattice_sums(dim, spacing_m, re_n);
-        let (n0_lap, r2w, _) = lattice_sums(dim, spacing_m, re_lap);
+        let (n0, _, _, neighbours0) = lattice_sums(dim, spacing_m, re_n);
+        let (n0_lap, r2w, shear_moment_m2, _) = lattice_sums(dim, spacing_m, re_lap);
         Self {
             spacing_m,
             re_n,
@@ -49,6 +52,7 @@ impl Kernel {
             n0,
             n0_lap,
             lambda: r2w / n0_lap,
+            shear_moment_m2,
             neighbours0,
             dim,
         }
@@ -64,18 +68,28 @@ impl Kernel {
         2.0 * self.dim as f64 / (self.lambda * self.n0_lap)
     }
 
+    /// Prefactor 2/B of the central (stress) form of the viscous term,
+    /// ⟨∇·(2ηD)⟩_i = (2/B) Σ_j η_ij [(u_j − u_i)·e_ij] e_ij w_ij at `re_lap`, with B the
+    /// lattice's shear moment: exact for simple shear on the lattice (see
+    /// [`crate::terms::viscosity::ViscousForm::Stress`]).
+    pub fn stress_coefficient(&self) -> f64 {
+        2.0 / self.shear_moment_m2
+    }
+
     /// Gradient and divergence prefactor D/n0.
     pub fn gradient_coefficient(&self) -> f64 {
         self.dim as f64 / self.n0
     }
 }
 
-/// (Σ w, Σ r² w, count) over the lattice points around the origin, within `re`.
-fn lattice_sums(dim: usize, l0: f64, re: f64) -> (f64, f64, usize) {
+/// (Σ w, Σ r² w, Σ r² w e_x² e_y², count) over the lattice points around the origin,
+/// within `re`.
+fn lattice_sums(dim: usize, l0: f64, re: f64) -> (f64, f64, f64, usize) {
     let k = (re / l0).ceil() as i64 + 1;
     let range = -k..=k;
     let mut n = 0.0;
     let mut r2w = 0.0;
+    let mut shear = 0.0;
     let mut count = 0;
     let mut visit = |offset: &[i64]| {
         let r2: f64 = offset.iter().map(|&o| (o as f64 * l0).powi(2)).sum();
@@ -83,6 +97,8 @@ fn lattice_sums(dim: usize, l0: f64, re: f64) -> (f64, f64, usize) {
         if w > 0.0 {
             n += w;
             r2w += r2 * w;
+            // r² e_x² e_y² = x² y² / r².
+            shear += w * (offset[0] as f64 * l0).powi(2) * (offset[1] as f64 * l0).powi(2) / r2;
             count += 1;
         }
     };
@@ -97,7 +113,7 @@ fn lattice_sums(dim: usize, l0: f64, re: f64) -> (f64, f64, usize) {
             }
         }
     }
-    (n, r2w, count)
+    (n, r2w, shear, count)
 }
 
 #[cfg(test)]
@@ -126,5 +142,19 @@ mod tests {
         let a = Kernel::new(3, 1.0, 2.1, 3.1);
         let b = Kernel::new(3, 0.01, 2.1, 3.1);
         assert!((b.lambda / a.lambda - 1e-4).abs() < 1e-12);
+        assert!((b.shear_moment_m2 / a.shear_moment_m2 - 1e-4).abs() < 1e-12);
+    }
+
+    /// The fourth moment of a cubic lattice is nearly isotropic at re = 3.1 l0: the shear
+    /// moment is within 3.5 % of Σ r² w/(D(D + 2)), its isotropic value, in 2D and 3D, so
+    /// the stress form's coefficient is close to (D + 2) times the Laplacian's.
+    #[test]
+    fn shear_moment_is_nearly_isotropic_at_the_laplacian_radius() {
+        for dim in [2, 3] {
+            let k = Kernel::new(dim, 1.0, 2.1, 3.1);
+            let isotropic = k.lambda * k.n0_lap / (dim * (dim + 2)) as f64;
+            let ratio = k.shear_moment_m2 / isotropic;
+            assert!((ratio - 1.0).abs() < 0.035, "{dim}D: {ratio}");
+        }
     }
 }

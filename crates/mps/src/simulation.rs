@@ -15,7 +15,9 @@ use crate::terms::gravity::Gravity;
 use crate::terms::pressure::{PressureSettings, PressureSolver};
 use crate::terms::shifting::Shifting;
 use crate::terms::surface_tension::SurfaceTension;
-use crate::terms::viscosity::{ExplicitViscosity, ImplicitViscosity, body_loads, update_viscosity};
+use crate::terms::viscosity::{
+    ExplicitViscosity, ImplicitViscosity, ViscousForm, body_loads, update_viscosity,
+};
 use crate::terms::{Context, ExplicitTerm};
 use crate::vector::Vect;
 use rayon::prelude::*;
@@ -60,6 +62,8 @@ pub struct Config<const D: usize> {
     /// A fluid particle faster than this stops the run (blow-up guard).
     pub max_velocity_m_per_s: f64,
     pub viscosity: ViscosityScheme,
+    /// The discrete viscous operator: the MPS Laplacian or the stress form.
+    pub viscous_form: ViscousForm,
     /// How the strain-rate tensor becomes the shear rate of the rheology laws.
     pub shear_rate_invariant: ShearRateInvariant,
     /// Smagorinsky constant C_s of the sub-particle-scale eddy viscosity (`None`: off). With
@@ -104,6 +108,7 @@ impl<const D: usize> Config<D> {
                 relative_tolerance: 1e-8,
                 max_iterations: 5000,
             }),
+            viscous_form: ViscousForm::default(),
             shear_rate_invariant: ShearRateInvariant::default(),
             smagorinsky: None,
         }
@@ -225,10 +230,12 @@ impl<const D: usize> Simulation<D> {
         };
         let implicit_viscosity = match scheme {
             ViscosityScheme::Implicit(solver) | ViscosityScheme::Auto(solver) => {
-                Some(ImplicitViscosity::new(solver))
+                Some(ImplicitViscosity::new(solver, config.viscous_form))
             }
             ViscosityScheme::Explicit => {
-                explicit.push(Box::new(ExplicitViscosity));
+                explicit.push(Box::new(ExplicitViscosity {
+                    form: config.viscous_form,
+                }));
                 None
             }
         };
@@ -375,7 +382,7 @@ impl<const D: usize> Simulation<D> {
         let nb = self.bodies.len();
         if nb > 0 {
             self.loads.reset(p.len(), nb);
-            body_loads(&ctx, p, &mut self.loads);
+            body_loads(&ctx, p, self.config.viscous_form, &mut self.loads);
             for (b, body) in self.bodies.iter_mut().enumerate() {
                 body.viscous_force_n = self.loads.total(b);
             }

@@ -86,6 +86,11 @@ pub struct PressureSettings {
     /// The rotational incremental pressure correction (see [`PressureSolver::predict`]):
     /// needed wherever viscous stresses, not inertia, set the pressure (the ground).
     pub incremental: bool,
+    /// In the incremental scheme, the free-surface pressure relaxes towards the viscous
+    /// normal stress 2η n·D*·n (`true`) or towards 0 (`false`). The first supplies the normal
+    /// viscous traction the Laplacian form of the viscous term lacks; with the stress form,
+    /// whose pairs already carry it, it counts it twice (a cylinder carries 1.12 of 3ηε̇).
+    pub viscous_surface_pressure: bool,
 }
 
 impl Default for PressureSettings {
@@ -102,6 +107,7 @@ impl Default for PressureSettings {
             clamp_negative: true,
             max_density_error: 0.2,
             incremental: false,
+            viscous_surface_pressure: true,
         }
     }
 }
@@ -221,8 +227,12 @@ impl PressureSolver {
                     value(i)
                 } else if r == NO_ROW {
                     if kind[i] == Kind::Fluid && surf[i] {
-                        let traction_free = 2.0 * eta[i] * normal_strain_rate(ctx, pos, vel, i);
-                        *pi + SURFACE_RELAXATION * (traction_free - *pi)
+                        let target = if s.viscous_surface_pressure {
+                            2.0 * eta[i] * normal_strain_rate(ctx, pos, vel, i)
+                        } else {
+                            0.0
+                        };
+                        *pi + SURFACE_RELAXATION * (target - *pi)
                     } else {
                         0.0
                     }

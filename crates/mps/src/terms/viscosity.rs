@@ -1,8 +1,10 @@
-//! Viscous diffusion with the MPS Laplacian (Koshizuka & Oka 1996),
-//! ρ_i a_i = (2D/(λ n0)) Σ_j η_ij (u_j − u_i) w_ij, with the harmonic mean
-//! η_ij = 2 η_i η_j/(η_i + η_j) of the particles' apparent viscosities.
+//! Viscous diffusion, ρ_i a_i = c Σ_j η_ij P(u_j − u_i) w_ij, with the harmonic mean
+//! η_ij = 2 η_i η_j/(η_i + η_j) of the particles' apparent viscosities, in one of two pair
+//! forms ([`ViscousForm`]):
+//! - the MPS Laplacian η∇²u of Koshizuka & Oka (1996), P = identity, c = 2D/(λ n0);
+//! - the stress form ∇·(2ηD), P = e eᵀ (central pair forces), c = 2/B.
 //!
-//! Two forms behind the same physics:
+//! Two integrations behind the same physics:
 //! - [`ExplicitViscosity`], an [`ExplicitTerm`] limited to dt ≤ 0.2 l0²/ν;
 //! - [`ImplicitViscosity`], backward Euler solved by PCG, stable at any viscosity: it is what
 //!   makes the rigid ground of the bi-viscosity model (ηp/ε ≈ 8.5e7 Pa·s) affordable.
@@ -28,6 +30,47 @@ use rayon::prelude::*;
 
 /// Diffusion number limit of the explicit scheme: dt ≤ C l0²/ν.
 const DIFFUSION_NUMBER: f64 = 0.2;
+
+/// The discrete viscous operator.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ViscousForm {
+    /// η∇²u by the MPS Laplacian, (2D/(λ n0)) Σ_j η_ij (u_j − u_i) w_ij, component by
+    /// component. It equals ∇·(2ηD) only inside a divergence-free flow of uniform η: its pair
+    /// forces are not central, so a wall or a free surface transmits η ∇u·n, and a pure strain
+    /// dissipates η|∇u|², half of 2η|D|² (a compressed cylinder carries 2/3 of 3ηε̇;
+    /// docs/verification-uct.md).
+    #[default]
+    Laplacian,
+    /// ∇·(2ηD) by central pair forces, (2/B) Σ_j η_ij [(u_j − u_i)·e_ij] e_ij w_ij with
+    /// e = r/|r| and B = Σ r² w e_x² e_y² over the lattice. Its fourth-moment expansion
+    /// (Español & Revenga 2003, Phys. Rev. E 67, 026705) is ∇²u + 2∇(∇·u) for an isotropic
+    /// lattice; the virial stress of the pairs is 2ηD + η(∇·u)I, so walls and free surfaces
+    /// (missing neighbours) see the full viscous traction, and angular momentum is conserved.
+    /// B makes simple shear exact on the lattice; at re = 3.1 l0 the cubic lattice's fourth
+    /// moment is within 1.7 % (3D) and 4.4 % (2D) of isotropic, which is the error of a pure
+    /// strain along a lattice axis. It couples the velocity components: the implicit step
+    /// solves one system of D × N unknowns.
+    Stress,
+}
+
+impl ViscousForm {
+    /// The prefactor c of the pair sum.
+    fn coefficient(self, k: &crate::kernel::Kernel) -> f64 {
+        match self {
+            Self::Laplacian => k.laplacian_coefficient(),
+            Self::Stress => k.stress_coefficient(),
+        }
+    }
+
+    /// P(du): the pair's velocity difference itself, or its projection on the pair's axis.
+    #[inline(always)]
+    fn project<const D: usize>(self, du: Vect<D>, r: &Vect<D>, r2: f64) -> Vect<D> {
+        match self {
+            Self::Laplacian => du,
+            Self::Stress => r * (r.dot(&du) / r2),
+        }
+    }
+}
 
 /// The factor f_ij with u_i − u_j = f_ij (u_i − u_w) for a wall neighbour `j` (1 for fluid).
 #[inline]
@@ -161,20 +204,27 @@ pub fn update_viscosity<const D: usize>(
 /// The viscous force of the fluid on each moving body ([`crate::bodies`]) at the current
 /// velocities: for the implicit scheme, called after the solve, these are exactly the wall
 /// terms of the backward-Euler step; for the explicit one they lag by the step.
-pub fn body_loads<const D: usize>(ctx: &Context<D>, p: &Particles<D>, loads: &mut Loads<D>) {
+pub fn body_loads<const D: usize>(
+    ctx: &Context<D>,
+    p: &Particles<D>,
+    form: ViscousForm,
+    loads: &mut Loads<D>,
+) {
     let re = ctx.kernel.re_lap;
-    let coef = ctx.kernel.laplacian_coefficient() * ctx.kernel.spacing_m.powi(D as i32);
+    let coef = form.coefficient(ctx.kernel) * ctx.kernel.spacing_m.powi(D as i32);
     gather_body_loads(ctx, p, re, loads, |i| {
         let di = distance_to_wall(ctx, p, i, re);
-        move |j, _, _, w| {
+        move |j, r, r2, w| {
             let du = (p.velocity[i] - p.velocity[j]) * wall_factor(p, j, di);
-            du * (coef * pair_viscosity(p, i, j) * w)
+            form.project(du, &r, r2) * (coef * pair_viscosity(p, i, j) * w)
         }
     });
 }
 
 /// Explicit viscous acceleration from the particles' apparent viscosities.
-pub struct ExplicitViscosity;
+pub struct ExplicitViscosity {
+    pub form: ViscousForm,
+}
 
 impl ExplicitViscosity {
     /// The stable step 0.2 l0²/ν for kinematic viscosity `nu` (infinite without viscosity).
@@ -194,7 +244,8 @@ impl<const D: usize> ExplicitTerm<D> for ExplicitViscosity {
 
     fn accelerate(&self, ctx: &Context<D>, p: &Particles<D>, acc: &mut [Vect<D>]) {
         let re = ctx.kernel.re_lap;
-        let coef = ctx.kernel.laplacian_coefficient();
+        let coef = self.form.coefficient(ctx.kernel);
+        let form = self.form;
         acc.par_iter_mut()
             .enumerate()
             .with_min_len(CHUNK)
@@ -210,9 +261,9 @@ impl<const D: usize> ExplicitTerm<D> for ExplicitViscosity {
                     &p.position,
                     i,
                     re,
-                    |j, _, _, w| {
+                    |j, r, r2, w| {
                         let du = (p.velocity[i] - p.velocity[j]) * wall_factor(p, j, di);
-                        sum -= du * (pair_viscosity(p, i, j) * w);
+                        sum -= form.project(du, &r, r2) * (pair_viscosity(p, i, j) * w);
                     },
                 );
                 *a += sum * (coef / ctx.density(p, i));
@@ -229,26 +280,29 @@ impl<const D: usize> ExplicitTerm<D> for ExplicitViscosity {
     }
 }
 
-/// Backward-Euler viscosity, ρ_i u_i − Δt (2D/(λ n0)) Σ_j η_ij (u_j − u_i) w_ij = ρ_i u'_i,
-/// one symmetric positive definite system for all velocity components (the wall terms go to
-/// the diagonal and the right-hand side), solved component by component by Jacobi-PCG from
-/// the current velocity.
+/// Backward-Euler viscosity, ρ_i u_i − Δt c Σ_j η_ij P(u_j − u_i) w_ij = ρ_i u'_i, one
+/// symmetric positive definite system (the wall terms go to the diagonal and the right-hand
+/// side), solved by Jacobi-PCG from the current velocity: for the Laplacian one matrix for
+/// every component in turn, for the stress form one system of all components (unknown
+/// D·row + axis).
 pub struct ImplicitViscosity {
     pub solver: SolverSettings,
+    pub form: ViscousForm,
     matrix: Csr,
     pcg: Pcg,
     unknowns: Vec<u32>,
     row_of: Vec<u32>,
-    rhs: Vec<Vec<f64>>,
+    rhs: Vec<f64>,
     solution: Vec<f64>,
 }
 
 const NO_ROW: u32 = u32::MAX;
 
 impl ImplicitViscosity {
-    pub fn new(solver: SolverSettings) -> Self {
+    pub fn new(solver: SolverSettings, form: ViscousForm) -> Self {
         Self {
             solver,
+            form,
             matrix: Csr::default(),
             pcg: Pcg::default(),
             unknowns: Vec::new(),
@@ -259,12 +313,36 @@ impl ImplicitViscosity {
     }
 
     /// Replaces the fluid velocities by the solution; returns the stats of the slowest
-    /// component (its iteration count), or `None` when no fluid has viscosity.
+    /// solve (its iteration count), or `None` when no fluid has viscosity.
     pub fn solve<const D: usize>(
         &mut self,
         ctx: &Context<D>,
         p: &mut Particles<D>,
     ) -> Option<SolveStats> {
+        self.unknowns.clear();
+        self.row_of.clear();
+        for i in 0..p.len() {
+            if p.kind[i] == Kind::Fluid && p.viscosity_pa_s[i] > 0.0 {
+                self.row_of.push(self.unknowns.len() as u32);
+                self.unknowns.push(i as u32);
+            } else {
+                self.row_of.push(NO_ROW);
+            }
+        }
+        if self.unknowns.is_empty() {
+            return None;
+        }
+        Some(match self.form {
+            ViscousForm::Laplacian => self.solve_componentwise(ctx, p),
+            ViscousForm::Stress => self.solve_coupled(ctx, p),
+        })
+    }
+
+    fn solve_componentwise<const D: usize>(
+        &mut self,
+        ctx: &Context<D>,
+        p: &mut Particles<D>,
+    ) -> SolveStats {
         let Self {
             solver,
             matrix,
@@ -273,20 +351,8 @@ impl ImplicitViscosity {
             row_of,
             rhs,
             solution,
+            ..
         } = self;
-        unknowns.clear();
-        row_of.clear();
-        for i in 0..p.len() {
-            if p.kind[i] == Kind::Fluid && p.viscosity_pa_s[i] > 0.0 {
-                row_of.push(unknowns.len() as u32);
-                unknowns.push(i as u32);
-            } else {
-                row_of.push(NO_ROW);
-            }
-        }
-        if unknowns.is_empty() {
-            return None;
-        }
         let re = ctx.kernel.re_lap;
         let scale = ctx.dt * ctx.kernel.laplacian_coefficient();
         let (unknowns, row_of) = (&*unknowns, &*row_of);
@@ -339,19 +405,19 @@ impl ImplicitViscosity {
             );
             vals[at] = diag;
         });
-        rhs.resize(D, Vec::new());
-        for (axis, b) in rhs.iter_mut().enumerate() {
-            b.clear();
-            b.extend(unknowns.iter().enumerate().map(|(row, &i)| {
+        let n = unknowns.len();
+        rhs.clear();
+        for axis in 0..D {
+            rhs.extend(unknowns.iter().enumerate().map(|(row, &i)| {
                 let i = i as usize;
                 ctx.density(pp, i) * pp.velocity[i][axis] + walls[row].1[axis]
             }));
         }
         let mut worst = SolveStats::default();
-        for (axis, b) in rhs.iter().enumerate() {
+        for axis in 0..D {
             solution.clear();
             solution.extend(unknowns.iter().map(|&i| p.velocity[i as usize][axis]));
-            let stats = pcg.solve(matrix, b, solution, *solver);
+            let stats = pcg.solve(matrix, &rhs[axis * n..(axis + 1) * n], solution, *solver);
             if stats.iterations >= worst.iterations {
                 worst = stats;
             }
@@ -359,6 +425,102 @@ impl ImplicitViscosity {
                 p.velocity[i as usize][axis] = solution[row];
             }
         }
-        Some(worst)
+        worst
+    }
+
+    /// The stress form: the pair block Δt c η_ij w e eᵀ couples the components.
+    fn solve_coupled<const D: usize>(
+        &mut self,
+        ctx: &Context<D>,
+        p: &mut Particles<D>,
+    ) -> SolveStats {
+        let Self {
+            solver,
+            matrix,
+            pcg,
+            unknowns,
+            row_of,
+            rhs,
+            solution,
+            ..
+        } = self;
+        let re = ctx.kernel.re_lap;
+        let scale = ctx.dt * ctx.kernel.stress_coefficient();
+        let (unknowns, row_of) = (&*unknowns, &*row_of);
+        let pp = &*p;
+        // Wall terms: the diagonal block Σ Δt c η w f e eᵀ over walls, and the same times the
+        // wall velocity.
+        let walls: Vec<(SMatrix<f64, D, D>, Vect<D>)> = unknowns
+            .par_iter()
+            .with_min_len(CHUNK)
+            .map(|&i| {
+                let i = i as usize;
+                let di = distance_to_wall(ctx, pp, i, re);
+                let (mut block, mut push) = (SMatrix::<f64, D, D>::zeros(), Vect::<D>::zeros());
+                for_each_within(
+                    ctx.domain,
+                    ctx.neighbours,
+                    &pp.position,
+                    i,
+                    re,
+                    |j, r, r2, w| {
+                        if row_of[j] == NO_ROW {
+                            let k = scale * pair_viscosity(pp, i, j) * w * wall_factor(pp, j, di);
+                            let ee = r * r.transpose() * (k / r2);
+                            block += ee;
+                            push += ee * pp.velocity[j];
+                        }
+                    },
+                );
+                (block, push)
+            })
+            .collect();
+        matrix.assemble(unknowns.len() * D, |unknown, cols, vals| {
+            let (row, a) = (unknown / D, unknown % D);
+            let i = unknowns[row] as usize;
+            let at = cols.len();
+            for b in 0..D {
+                cols.push((row * D + b) as u32);
+                let mass = if a == b { ctx.density(pp, i) } else { 0.0 };
+                vals.push(mass + walls[row].0[(a, b)]);
+            }
+            for_each_within(
+                ctx.domain,
+                ctx.neighbours,
+                &pp.position,
+                i,
+                re,
+                |j, r, r2, w| {
+                    if row_of[j] != NO_ROW {
+                        let k = scale * pair_viscosity(pp, i, j) * w / r2;
+                        for b in 0..D {
+                            let v = k * r[a] * r[b];
+                            vals[at + b] += v;
+                            cols.push((row_of[j] as usize * D + b) as u32);
+                            vals.push(-v);
+                        }
+                    }
+                },
+            );
+        });
+        rhs.clear();
+        rhs.extend(unknowns.iter().enumerate().flat_map(|(row, &i)| {
+            let i = i as usize;
+            let (rho, push) = (ctx.density(pp, i), walls[row].1);
+            (0..D).map(move |a| rho * pp.velocity[i][a] + push[a])
+        }));
+        solution.clear();
+        solution.extend(
+            unknowns
+                .iter()
+                .flat_map(|&i| (0..D).map(move |a| pp.velocity[i as usize][a])),
+        );
+        let stats = pcg.solve(matrix, rhs, solution, *solver);
+        for (row, &i) in unknowns.iter().enumerate() {
+            for a in 0..D {
+                p.velocity[i as usize][a] = solution[row * D + a];
+            }
+        }
+        stats
     }
 }
