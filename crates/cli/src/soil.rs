@@ -8,6 +8,7 @@ use jetgrout::plots::{Plot, Series, Style, write_png};
 use jetgrout::uct::{self, CurvePoint, UctSettings};
 use jetgrout::units::Dimension;
 use mps::ShearRateInvariant;
+use mps::terms::viscosity::ViscousForm;
 use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -33,6 +34,10 @@ pub struct UctArgs {
     /// Shear-rate invariant of the rheology: tresca or von-mises.
     #[arg(long, default_value = "tresca")]
     invariant: String,
+    /// Viscous operator: stress (∇·(2ηD), verified) or laplacian (η∇²u, which carries only
+    /// 2/3 of a cylinder's load; kept for comparison).
+    #[arg(long, default_value = "stress")]
+    viscous_form: String,
     /// Soil density, e.g. "1600 kg/m3".
     #[arg(long, default_value = "1600 kg/m3")]
     density: String,
@@ -58,6 +63,15 @@ impl UctArgs {
                 ));
             }
         };
+        let viscous_form = match self.viscous_form.as_str() {
+            "stress" => ViscousForm::Stress,
+            "laplacian" => ViscousForm::Laplacian,
+            other => {
+                return Err(format!(
+                    "--viscous-form: \"{other}\" is neither \"stress\" nor \"laplacian\""
+                ));
+            }
+        };
         let s = UctSettings {
             dimension: self.dimension,
             diameter_m: quantity("diameter", &self.diameter, Dimension::Length)?,
@@ -66,6 +80,7 @@ impl UctArgs {
             strain_rate_per_s: quantity("strain-rate", &self.strain_rate, Dimension::Rate)?,
             density_kg_per_m3: quantity("density", &self.density, Dimension::Density)?,
             invariant,
+            viscous_form,
             ..UctSettings::default()
         };
         s.check().map_err(|e| e.to_string())?;

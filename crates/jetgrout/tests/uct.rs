@@ -12,13 +12,6 @@ use jetgrout::plots::{Plot, Series, Style};
 use jetgrout::uct::{self, UctSettings};
 use mps::{Rheology, ShearRateInvariant};
 
-fn plane_strain() -> UctSettings {
-    UctSettings {
-        dimension: 2,
-        ..UctSettings::default()
-    }
-}
-
 /// Compresses a Newtonian block of the ground's rigid viscosity to 2 % strain at spacing
 /// `spacing_m`; returns the final stress over the analytical 4ηε̇ (plane strain) or 3ηε̇
 /// (cylinder) at the current rate, and the platens' load difference over the specimen's
@@ -68,7 +61,10 @@ fn newtonian_block_carries_the_analytical_stress_cylinder() {
     let (coarse, _) = newtonian_block(3, 0.005);
     let (fine, balance) = newtonian_block(3, 0.0025);
     assert!((balance - 1.0).abs() < 0.10, "force balance {balance:.3}");
-    assert!((fine - 1.0).abs() < 0.05, "stress ratio {fine:.3} at 2.5 mm");
+    assert!(
+        (fine - 1.0).abs() < 0.05,
+        "stress ratio {fine:.3} at 2.5 mm"
+    );
     assert!(
         (fine - 1.0).abs() < (coarse - 1.0).abs(),
         "no convergence: {coarse:.3} at 5 mm, {fine:.3} at 2.5 mm"
@@ -205,27 +201,45 @@ fn table_3_trend_higher_viscosity_higher_strength() {
     }
 }
 
-/// The fit reaches 1 % of the target (plane strain, for speed) and its fitted law, run
-/// again, gives the reported strength.
+/// For each of the paper's five soils (default cylinder) the fit reaches 1 % of the target,
+/// records its history, and its fitted law, run again, gives the reported strength.
 #[test]
 fn fit_reaches_one_percent() {
-    let s = plane_strain();
-    let r = fit::fit(
-        61.55e3,
-        guideline::YIELD_PARAMETER,
-        guideline::CRITICAL_SHEAR_RATE_PER_S,
-        &s,
-        |_| {},
-    )
-    .unwrap();
-    let again = uct::run(&r.fitted.rheology(), &s, |_, _| {}).unwrap();
-    println!(
-        "fit: τy {:.1} Pa, ηp {:.1} Pa·s → {:.3} kPa in {} simulations",
-        r.fitted.yield_value_pa,
-        r.fitted.plastic_viscosity_pa_s,
-        r.simulated_qu_pa / 1e3,
-        r.iterations.len()
+    let s = UctSettings::default();
+    let mut rows = Vec::new();
+    for qu in [25.8e3, 39.5e3, 61.55e3, 100e3, 366.19e3] {
+        let r = fit::fit(
+            qu,
+            guideline::YIELD_PARAMETER,
+            guideline::CRITICAL_SHEAR_RATE_PER_S,
+            &s,
+            |_| {},
+        )
+        .unwrap();
+        let again = uct::run(&r.fitted.rheology(), &s, |_, _| {}).unwrap();
+        println!(
+            "fit {:.2} kPa: τy {:.1} Pa ({:.3} qu/2), ηp {:.1} Pa·s → {:.3} kPa in {} simulations",
+            qu / 1e3,
+            r.fitted.yield_value_pa,
+            r.fitted.yield_value_pa / (qu / 2.0),
+            r.fitted.plastic_viscosity_pa_s,
+            r.simulated_qu_pa / 1e3,
+            r.iterations.len()
+        );
+        assert!((r.simulated_qu_pa / qu - 1.0).abs() <= fit::TOLERANCE);
+        assert_eq!(again.peak_stress_pa, r.simulated_qu_pa);
+        assert!(!r.iterations.is_empty());
+        rows.push(vec![
+            qu / 1e3,
+            r.fitted.yield_value_pa,
+            r.fitted.plastic_viscosity_pa_s,
+            r.simulated_qu_pa / 1e3,
+            r.iterations.len() as f64,
+        ]);
+    }
+    save_csv(
+        "uct-fit-five-soils-3d.csv",
+        "target_qu_kpa,fitted_yield_value_pa,fitted_plastic_viscosity_pa_s,simulated_qu_kpa,simulations",
+        &rows,
     );
-    assert!((r.simulated_qu_pa / 61.55e3 - 1.0).abs() <= fit::TOLERANCE);
-    assert_eq!(again.peak_stress_pa, r.simulated_qu_pa);
 }

@@ -5,7 +5,9 @@
 use mps::geometry::{Region, Role, Shape, fill};
 use mps::neighbours::Neighbours;
 use mps::operators::{divergence, gradient, laplacian};
-use mps::{Domain, Kernel, Kind, NO_BODY, Vect};
+use mps::terms::viscosity::{ExplicitViscosity, ViscousForm};
+use mps::terms::{Context, ExplicitTerm};
+use mps::{Domain, Kernel, Kind, Material, NO_BODY, Vect};
 
 fn check<const D: usize>(re_lap_ratio: f64) -> (f64, f64, f64) {
     let l0 = 0.01;
@@ -78,4 +80,105 @@ fn operators_are_exact_enough_in_3d() {
         100.0 * div
     );
     assert!(lap < 0.03 && grad < 0.03 && div < 0.03);
+}
+
+/// The viscous term in its two forms on a lattice interior (η = 1 Pa·s, ρ = 1 kg/m³):
+/// returns the largest error over interior particles of the acceleration for a linear field
+/// (exact: 0), simple shear u = (y², 0) (exact: (2, 0)), and the divergence-free
+/// u = (x², −2xy) (exact: (2, 0)).
+fn viscous<const D: usize>(form: ViscousForm) -> (f64, f64, f64) {
+    let l0 = 0.01;
+    let side = 0.2;
+    let domain = Domain::<D>::new(Vect::<D>::zeros(), Vect::<D>::repeat(side));
+    let kernel = Kernel::new(D, l0, 2.1, 3.1);
+    let region = Region {
+        shape: Shape::Box {
+            min: Vect::<D>::zeros(),
+            max: Vect::<D>::repeat(side),
+        },
+        role: Role::Fluid,
+        material: 0,
+        body: NO_BODY,
+    };
+    let mut p = fill(&domain, l0, kernel.re_max(), &[region]).unwrap();
+    p.viscosity_pa_s.iter_mut().for_each(|v| *v = 1.0);
+    let mut nb = Neighbours::<D>::new(kernel.re_max(), 0.0);
+    nb.ensure(&domain, &p.position, &p.kind);
+    let materials = [Material::newtonian("fluid", 1.0, 1.0)];
+    let margin = kernel.re_max() + l0;
+    let mut worst = |field: &dyn Fn(&Vect<D>) -> Vect<D>, exact: Vect<D>| {
+        p.velocity = p.position.iter().map(field).collect();
+        let ctx = Context {
+            domain: &domain,
+            kernel: &kernel,
+            materials: &materials,
+            neighbours: &nb,
+            dt: 1.0,
+            gravity_m_per_s2: Vect::<D>::zeros(),
+        };
+        let mut acc = vec![Vect::<D>::zeros(); p.len()];
+        ExplicitViscosity { form }.accelerate(&ctx, &p, &mut acc);
+        (0..p.len())
+            .filter(|&i| {
+                (0..D).all(|a| p.position[i][a] > margin && p.position[i][a] < side - margin)
+            })
+            .map(|i| (acc[i] - exact).norm())
+            .fold(0.0f64, f64::max)
+    };
+    let mut two = Vect::<D>::zeros();
+    two[0] = 2.0;
+    let linear = worst(
+        &|x| Vect::<D>::from_fn(|a, _| (a as f64 + 1.0) * x[(a + 1) % D]),
+        Vect::<D>::zeros(),
+    );
+    let shear = worst(
+        &|x| {
+            let mut u = Vect::<D>::zeros();
+            u[0] = x[1] * x[1];
+            u
+        },
+        two,
+    );
+    let extension = worst(
+        &|x| {
+            let mut u = Vect::<D>::zeros();
+            u[0] = x[0] * x[0];
+            u[1] = -2.0 * x[0] * x[1];
+            u
+        },
+        two,
+    );
+    (linear, shear, extension / 2.0)
+}
+
+/// The Laplacian form is exact for all three fields. The stress form is exact for linear
+/// fields and simple shear (its normalisation); for the divergence-free extension its
+/// error is the lattice's fourth-moment anisotropy, 13 % in 2D and 5 % in 3D at re = 3.1 l0
+/// (docs/validation.md).
+#[test]
+fn viscous_forms_on_a_lattice() {
+    for (dim, (l, s, e), (ls, ss, es)) in [
+        (
+            2,
+            viscous::<2>(ViscousForm::Laplacian),
+            viscous::<2>(ViscousForm::Stress),
+        ),
+        (
+            3,
+            viscous::<3>(ViscousForm::Laplacian),
+            viscous::<3>(ViscousForm::Stress),
+        ),
+    ] {
+        println!(
+            "{dim}D Laplacian: linear {l:.2e}, shear {s:.2e}, extension {:.3}%; stress: linear {ls:.2e}, shear {ss:.2e}, extension {:.3}%",
+            100.0 * e,
+            100.0 * es
+        );
+        assert!(l < 1e-8 && s < 1e-8 && e < 1e-8);
+        assert!(ls < 1e-8 && ss < 1e-8);
+        assert!(
+            es < if dim == 2 { 0.14 } else { 0.06 },
+            "{dim}D extension {es}"
+        );
+    }
 }
