@@ -113,6 +113,7 @@ struct RawNumerics {
     pressure_gradient: Option<Spanned<String>>,
     wall_pressure: Option<Spanned<String>>,
     pressure_scheme: Option<Spanned<String>>,
+    viscous_form: Option<Spanned<String>>,
     smagorinsky: Option<Q>,
     shifting: Option<Q>,
     collision: Option<bool>,
@@ -295,6 +296,9 @@ pub struct Numerics {
     /// `true`: the rotational incremental scheme with a traction-free surface; `false`: the
     /// classic projection.
     pub incremental_pressure: bool,
+    /// `true`: the stress form ∇·(2ηD) of the viscous term (and, in the incremental scheme,
+    /// p = 0 at free surfaces); `false`: the MPS Laplacian η∇²u.
+    pub stress_viscosity: bool,
     /// Smagorinsky constant of the sub-particle-scale turbulence model (0: off).
     pub smagorinsky: f64,
     /// Shifting coefficient A (0: off).
@@ -323,6 +327,7 @@ impl Default for Numerics {
             corrected_gradient: false,
             extrapolated_wall_pressure: false,
             incremental_pressure: false,
+            stress_viscosity: false,
             smagorinsky: 0.0,
             shifting: 0.0,
             collision: true,
@@ -665,6 +670,13 @@ impl Case {
                 ("projection", "incremental"),
                 d.incremental_pressure,
                 "a pressure scheme",
+            )?,
+            stress_viscosity: c.either(
+                "numerics.viscous_form",
+                &n.viscous_form,
+                ("laplacian", "stress"),
+                d.stress_viscosity,
+                "a viscous form",
             )?,
             smagorinsky: c.opt(
                 "numerics.smagorinsky",
