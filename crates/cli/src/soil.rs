@@ -34,8 +34,8 @@ pub struct UctArgs {
     /// Shear-rate invariant of the rheology: tresca or von-mises.
     #[arg(long, default_value = "tresca")]
     invariant: String,
-    /// Viscous operator: stress (∇·(2ηD), verified) or laplacian (η∇²u, which carries only
-    /// 2/3 of a cylinder's load; kept for comparison).
+    /// Viscous operator: stress (∇·(2ηD), verified) or laplacian (η∇²u, which carries too
+    /// little in 3D; kept for comparison).
     #[arg(long, default_value = "stress")]
     viscous_form: String,
     /// Soil density, e.g. "1600 kg/m3".
