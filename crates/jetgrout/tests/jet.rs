@@ -398,10 +398,10 @@ fn whole_process() -> (jetgrout::run::Summary, std::path::PathBuf) {
 }
 
 /// The whole process runs to its end: the rod bores 1.1 m and lifts 0.5 m as scheduled,
-/// the outputs exist, and the soilcrete column is as high as the benchmark's 0.79 m within
-/// 15 % (issue 6's bar).
+/// the outputs exist, and the soilcrete column matches the benchmark: 0.79 m high within
+/// 15 % and 1.0 m across within 10 % (issue 6's bars). One run (about 9 minutes).
 #[test]
-fn whole_process_leaves_a_column_as_high_as_the_benchmark() {
+fn whole_process_leaves_a_column_of_the_benchmark_size() {
     let (s, out) = whole_process();
     assert_eq!(s.status, "completed");
     let rod = s.bodies[0].centre_m[1];
@@ -418,13 +418,6 @@ fn whole_process_leaves_a_column_as_high_as_the_benchmark() {
     assert!(final_csv.lines().next().unwrap().ends_with(",soilcrete"));
     let h = s.column_height_m.unwrap();
     assert!((h / 0.79 - 1.0).abs() < 0.15, "height {h} m");
-}
-
-/// The column diameter against the benchmark's 1.0 m within 10 % (issue 6's bar).
-#[test]
-#[ignore = "fails: the 2D section's non-rotating jets cut 1.435 m (+43 %); 5 minutes; see docs/verification-jet.md"]
-fn whole_process_column_diameter_matches_the_benchmark() {
-    let (s, _) = whole_process();
     let d = s.column_diameter_m.unwrap();
     assert!((d - 1.0).abs() < 0.1, "diameter {d} m");
 }
