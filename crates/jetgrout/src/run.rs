@@ -579,7 +579,7 @@ fn run_dim<const D: usize>(
         dummy_particles: counts.3,
         removed_particles: sim.removed(),
         emitted_particles: sim.emitted(),
-        nozzle_volume_lost_m3: sim.nozzles.iter().map(|n| n.lost_m3).sum(),
+        nozzle_volume_lost_m3: sim.nozzles.iter().fold(0.0, |a, n| a + n.lost_m3),
         steps,
         simulated_time_s: sim.time_s(),
         wall_time_s: wall,
