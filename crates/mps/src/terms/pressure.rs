@@ -26,12 +26,14 @@
 //!   right for water but nothing beside the viscous pressure η ε̇ of the ground;
 //! - the rotational incremental scheme (Timmermans, Minev & van de Vosse 1996; Guermond,
 //!   Minev & Shen 2006): the viscous step sees the last pressure's gradient, the PPE solves
-//!   for the increment φ, and p ← p + φ − η ∇·u*. At a free surface the pressure relaxes
-//!   towards the traction-free value 2η n·D*·n instead of 0 (σ·n·n = 0). Measured on a
-//!   7e7 Pa·s block in plane-strain compression (10 particles across), the platen load is:
-//!   21 % of the analytical 4ηε̇ with the classic projection (its pressure is 1e-4 Pa);
-//!   55 % with the increment and p = 0 at the surface; 104 % with the traction-free surface.
-//!   A cylinder still carries only 67 % of 3ηε̇ (docs/verification-uct.md).
+//!   for the increment φ, and p ← p + φ − η ∇·u*. With the Laplacian viscous term the
+//!   free-surface pressure relaxes towards the viscous normal stress 2η n·D*·n instead of 0
+//!   (σ·n·n = 0); with the stress form, whose pairs carry that traction, it relaxes to 0
+//!   ([`PressureSettings::viscous_surface_pressure`]). Measured on a 7e7 Pa·s block in
+//!   plane-strain compression (10 particles across), with the Laplacian: 21 % of the
+//!   analytical 4ηε̇ with the classic projection (its pressure is 1e-4 Pa), 55 % with the
+//!   increment and p = 0, 104 % with 2η n·D*·n, and a cylinder 67 % of 3ηε̇; with the stress
+//!   form, the corrected gradient and p = 0, 1.03 and 1.07 (docs/verification-uct.md).
 //!
 //! Two wall pressures ([`WallPressure`]): the PPE's own values at the wall particles, or the
 //! values extrapolated from the fluid after the solve (Adami, Hu & Adams 2012,
