@@ -7,26 +7,40 @@ use mps::neighbours::Neighbours;
 use mps::operators::{divergence, gradient, laplacian};
 use mps::terms::viscosity::{ExplicitViscosity, ViscousForm};
 use mps::terms::{Context, ExplicitTerm};
-use mps::{Domain, Kernel, Kind, Material, NO_BODY, Vect};
+use mps::{Domain, Kernel, Kind, Material, NO_BODY, Particles, Vect};
 
-fn check<const D: usize>(re_lap_ratio: f64) -> (f64, f64, f64) {
-    let l0 = 0.01;
-    let side = 0.2;
-    let domain = Domain::<D>::new(Vect::<D>::zeros(), Vect::<D>::repeat(side));
-    let kernel = Kernel::new(D, l0, 2.1, re_lap_ratio);
+/// Spacing and side of the test lattice (m).
+const L0: f64 = 0.01;
+const SIDE: f64 = 0.2;
+
+/// A full lattice of fluid particles filling a cube of side `SIDE`, with its kernel and
+/// neighbour lists.
+fn lattice<const D: usize>(re_lap_ratio: f64) -> (Domain<D>, Kernel, Particles<D>, Neighbours<D>) {
+    let domain = Domain::<D>::new(Vect::<D>::zeros(), Vect::<D>::repeat(SIDE));
+    let kernel = Kernel::new(D, L0, 2.1, re_lap_ratio);
     let region = Region {
         shape: Shape::Box {
             min: Vect::<D>::zeros(),
-            max: Vect::<D>::repeat(side),
+            max: Vect::<D>::repeat(SIDE),
         },
         role: Role::Fluid,
         material: 0,
         body: NO_BODY,
     };
-    let p = fill(&domain, l0, kernel.re_max(), &[region]).unwrap();
+    let p = fill(&domain, L0, kernel.re_max(), &[region]).unwrap();
     assert!(p.kind.iter().all(|&k| k == Kind::Fluid));
     let mut nb = Neighbours::<D>::new(kernel.re_max(), 0.0);
     nb.ensure(&domain, &p.position, &p.kind);
+    (domain, kernel, p, nb)
+}
+
+/// Whether particle position `x` lies farther than `margin` from every face of the cube.
+fn interior<const D: usize>(x: &Vect<D>, margin: f64) -> bool {
+    (0..D).all(|a| x[a] > margin && x[a] < SIDE - margin)
+}
+
+fn check<const D: usize>(re_lap_ratio: f64) -> (f64, f64, f64) {
+    let (domain, kernel, p, nb) = lattice::<D>(re_lap_ratio);
     // φ = Σ_a (a+1) x_a²  → ∇²φ = 2 Σ (a+1);   ψ = Σ_a (a+2) x_a → ∇ψ = (a+2);  u = x → ∇·u = D.
     let quad: Vec<f64> = p
         .position
@@ -40,10 +54,9 @@ fn check<const D: usize>(re_lap_ratio: f64) -> (f64, f64, f64) {
         .collect();
     let exact_lap: f64 = (0..D).map(|a| 2.0 * (a as f64 + 1.0)).sum();
     let (mut e_lap, mut e_grad, mut e_div) = (0.0f64, 0.0f64, 0.0f64);
-    let margin = kernel.re_max() + l0;
+    let margin = kernel.re_max() + L0;
     for i in 0..p.len() {
-        let x = p.position[i];
-        if (0..D).any(|a| x[a] < margin || x[a] > side - margin) {
+        if !interior(&p.position[i], margin) {
             continue;
         }
         let lap = laplacian(&domain, &kernel, &nb, &p.position, &quad, i);
@@ -87,25 +100,10 @@ fn operators_are_exact_enough_in_3d() {
 /// (exact: 0), simple shear u = (y², 0) (exact: (2, 0)), and the divergence-free
 /// u = (x², −2xy) (exact: (2, 0)).
 fn viscous<const D: usize>(form: ViscousForm) -> (f64, f64, f64) {
-    let l0 = 0.01;
-    let side = 0.2;
-    let domain = Domain::<D>::new(Vect::<D>::zeros(), Vect::<D>::repeat(side));
-    let kernel = Kernel::new(D, l0, 2.1, 3.1);
-    let region = Region {
-        shape: Shape::Box {
-            min: Vect::<D>::zeros(),
-            max: Vect::<D>::repeat(side),
-        },
-        role: Role::Fluid,
-        material: 0,
-        body: NO_BODY,
-    };
-    let mut p = fill(&domain, l0, kernel.re_max(), &[region]).unwrap();
+    let (domain, kernel, mut p, nb) = lattice::<D>(3.1);
     p.viscosity_pa_s.iter_mut().for_each(|v| *v = 1.0);
-    let mut nb = Neighbours::<D>::new(kernel.re_max(), 0.0);
-    nb.ensure(&domain, &p.position, &p.kind);
     let materials = [Material::newtonian("fluid", 1.0, 1.0)];
-    let margin = kernel.re_max() + l0;
+    let margin = kernel.re_max() + L0;
     let mut worst = |field: &dyn Fn(&Vect<D>) -> Vect<D>, exact: Vect<D>| {
         p.velocity = p.position.iter().map(field).collect();
         let ctx = Context {
@@ -119,9 +117,7 @@ fn viscous<const D: usize>(form: ViscousForm) -> (f64, f64, f64) {
         let mut acc = vec![Vect::<D>::zeros(); p.len()];
         ExplicitViscosity { form }.accelerate(&ctx, &p, &mut acc);
         (0..p.len())
-            .filter(|&i| {
-                (0..D).all(|a| p.position[i][a] > margin && p.position[i][a] < side - margin)
-            })
+            .filter(|&i| interior(&p.position[i], margin))
             .map(|i| (acc[i] - exact).norm())
             .fold(0.0f64, f64::max)
     };
