@@ -62,6 +62,15 @@ impl ViscousForm {
         }
     }
 
+    /// k P as a matrix: k I, or k e eᵀ.
+    #[inline(always)]
+    fn pair_block<const D: usize>(self, r: &Vect<D>, r2: f64, k: f64) -> SMatrix<f64, D, D> {
+        match self {
+            Self::Laplacian => SMatrix::<f64, D, D>::identity() * k,
+            Self::Stress => r * r.transpose() * (k / r2),
+        }
+    }
+
     /// P(du): the pair's velocity difference itself, or its projection on the pair's axis.
     #[inline(always)]
     fn project<const D: usize>(self, du: Vect<D>, r: &Vect<D>, r2: f64) -> Vect<D> {
@@ -338,6 +347,45 @@ impl ImplicitViscosity {
         })
     }
 
+    /// The wall terms of each unknown, for the pairs with walls and with fluid that has no
+    /// viscosity (known velocities): the diagonal block Σ Δt c η w f P, and the same block
+    /// times the neighbour's velocity, which goes to the right-hand side.
+    fn wall_terms<const D: usize>(
+        form: ViscousForm,
+        ctx: &Context<D>,
+        pp: &Particles<D>,
+        unknowns: &[u32],
+        row_of: &[u32],
+    ) -> Vec<(SMatrix<f64, D, D>, Vect<D>)> {
+        let re = ctx.kernel.re_lap;
+        let scale = ctx.dt * form.coefficient(ctx.kernel);
+        unknowns
+            .par_iter()
+            .with_min_len(CHUNK)
+            .map(|&i| {
+                let i = i as usize;
+                let di = distance_to_wall(ctx, pp, i, re);
+                let (mut block, mut push) = (SMatrix::<f64, D, D>::zeros(), Vect::<D>::zeros());
+                for_each_within(
+                    ctx.domain,
+                    ctx.neighbours,
+                    &pp.position,
+                    i,
+                    re,
+                    |j, r, r2, w| {
+                        if row_of[j] == NO_ROW {
+                            let k = scale * pair_viscosity(pp, i, j) * w * wall_factor(pp, j, di);
+                            let b = form.pair_block(&r, r2, k);
+                            block += b;
+                            push += b * pp.velocity[j];
+                        }
+                    },
+                );
+                (block, push)
+            })
+            .collect()
+    }
+
     fn solve_componentwise<const D: usize>(
         &mut self,
         ctx: &Context<D>,
@@ -357,34 +405,11 @@ impl ImplicitViscosity {
         let scale = ctx.dt * ctx.kernel.laplacian_coefficient();
         let (unknowns, row_of) = (&*unknowns, &*row_of);
         let pp = &*p;
-        // Wall terms: Σ over walls of Δt c η w f, and the same times the wall velocity.
-        let walls: Vec<(f64, Vect<D>)> = unknowns
-            .par_iter()
-            .with_min_len(CHUNK)
-            .map(|&i| {
-                let i = i as usize;
-                let di = distance_to_wall(ctx, pp, i, re);
-                let (mut diag, mut push) = (0.0, Vect::<D>::zeros());
-                for_each_within(
-                    ctx.domain,
-                    ctx.neighbours,
-                    &pp.position,
-                    i,
-                    re,
-                    |j, _, _, w| {
-                        if row_of[j] == NO_ROW {
-                            let a = scale * pair_viscosity(pp, i, j) * w * wall_factor(pp, j, di);
-                            diag += a;
-                            push += pp.velocity[j] * a;
-                        }
-                    },
-                );
-                (diag, push)
-            })
-            .collect();
+        let walls = Self::wall_terms(ViscousForm::Laplacian, ctx, pp, unknowns, row_of);
         matrix.assemble(unknowns.len(), |row, cols, vals| {
             let i = unknowns[row] as usize;
-            let mut diag = ctx.density(pp, i) + walls[row].0;
+            // P = I: every diagonal entry of the wall block is the scalar wall term.
+            let mut diag = ctx.density(pp, i) + walls[row].0[(0, 0)];
             let at = cols.len();
             cols.push(row as u32);
             vals.push(0.0);
@@ -448,33 +473,7 @@ impl ImplicitViscosity {
         let scale = ctx.dt * ctx.kernel.stress_coefficient();
         let (unknowns, row_of) = (&*unknowns, &*row_of);
         let pp = &*p;
-        // Wall terms: the diagonal block Σ Δt c η w f e eᵀ over walls, and the same times the
-        // wall velocity.
-        let walls: Vec<(SMatrix<f64, D, D>, Vect<D>)> = unknowns
-            .par_iter()
-            .with_min_len(CHUNK)
-            .map(|&i| {
-                let i = i as usize;
-                let di = distance_to_wall(ctx, pp, i, re);
-                let (mut block, mut push) = (SMatrix::<f64, D, D>::zeros(), Vect::<D>::zeros());
-                for_each_within(
-                    ctx.domain,
-                    ctx.neighbours,
-                    &pp.position,
-                    i,
-                    re,
-                    |j, r, r2, w| {
-                        if row_of[j] == NO_ROW {
-                            let k = scale * pair_viscosity(pp, i, j) * w * wall_factor(pp, j, di);
-                            let ee = r * r.transpose() * (k / r2);
-                            block += ee;
-                            push += ee * pp.velocity[j];
-                        }
-                    },
-                );
-                (block, push)
-            })
-            .collect();
+        let walls = Self::wall_terms(ViscousForm::Stress, ctx, pp, unknowns, row_of);
         matrix.assemble(unknowns.len() * D, |unknown, cols, vals| {
             let (row, a) = (unknown / D, unknown % D);
             let i = unknowns[row] as usize;
