@@ -131,13 +131,11 @@ pub fn build<const D: usize>(case: &Case) -> Result<Simulation<D>, RunError> {
         WallPressure::Solved
     };
     config.pressure.incremental = n.incremental_pressure;
-    // The stress form's pairs carry the viscous traction of a free surface themselves.
     config.viscous_form = if n.stress_viscosity {
         ViscousForm::Stress
     } else {
         ViscousForm::Laplacian
     };
-    config.pressure.viscous_surface_pressure = !n.stress_viscosity;
     config.smagorinsky = (n.smagorinsky > 0.0).then_some(n.smagorinsky);
     config.shifting = (n.shifting > 0.0).then_some(Shifting {
         coefficient: n.shifting,

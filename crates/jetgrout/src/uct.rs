@@ -259,7 +259,6 @@ fn build<const D: usize>(
     // the surface pressure is 0 and the gradient is the corrected one (docs/verification-uct.md:
     // a Newtonian block then converges to 3ηε̇ and 4ηε̇ as l0 → 0).
     config.pressure.incremental = true;
-    config.pressure.viscous_surface_pressure = s.viscous_form == ViscousForm::Laplacian;
     config.pressure.gradient = if s.viscous_form == ViscousForm::Laplacian {
         PressureGradient::MinimumPressure
     } else {

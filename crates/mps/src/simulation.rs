@@ -242,7 +242,7 @@ impl<const D: usize> Simulation<D> {
         let next_id = particles.id.iter().max().map_or(0, |m| m + 1);
         let skin = config.neighbour_skin_ratio * config.kernel.spacing_m;
         let neighbours = Neighbours::new(config.kernel.re_max(), skin);
-        let pressure = PressureSolver::new(config.pressure);
+        let pressure = PressureSolver::new(config.pressure, config.viscous_form);
         Self {
             config,
             particles,

@@ -29,7 +29,7 @@
 //!   for the increment φ, and p ← p + φ − η ∇·u*. With the Laplacian viscous term the
 //!   free-surface pressure relaxes towards the viscous normal stress 2η n·D*·n instead of 0
 //!   (σ·n·n = 0); with the stress form, whose pairs carry that traction, it relaxes to 0
-//!   ([`PressureSettings::viscous_surface_pressure`]). Measured on a 7e7 Pa·s block in
+//!   (the solver takes the form, [`PressureSolver::new`]). Measured on a 7e7 Pa·s block in
 //!   plane-strain compression (10 particles across), with the Laplacian: 21 % of the
 //!   analytical 4ηε̇ with the classic projection (its pressure is 1e-4 Pa), 55 % with the
 //!   increment and p = 0, 104 % with 2η n·D*·n, and a cylinder 67 % of 3ηε̇; with the stress
@@ -41,7 +41,7 @@
 //! wall and dummy particles alike, negative values kept. With them the corrected gradient sees
 //! a linear hydrostatic field through the wall.
 
-use super::viscosity::velocity_gradient;
+use super::viscosity::{ViscousForm, velocity_gradient};
 use super::{Context, gather_body_loads};
 use crate::bodies::Loads;
 use crate::neighbours::CHUNK;
@@ -88,11 +88,6 @@ pub struct PressureSettings {
     /// The rotational incremental pressure correction (see [`PressureSolver::predict`]):
     /// needed wherever viscous stresses, not inertia, set the pressure (the ground).
     pub incremental: bool,
-    /// In the incremental scheme, the free-surface pressure relaxes towards the viscous
-    /// normal stress 2η n·D*·n (`true`) or towards 0 (`false`). The first supplies the normal
-    /// viscous traction the Laplacian form of the viscous term lacks; with the stress form,
-    /// whose pairs already carry it, it counts it twice (a cylinder carries 1.12 of 3ηε̇).
-    pub viscous_surface_pressure: bool,
 }
 
 impl Default for PressureSettings {
@@ -109,7 +104,6 @@ impl Default for PressureSettings {
             clamp_negative: true,
             max_density_error: 0.2,
             incremental: false,
-            viscous_surface_pressure: true,
         }
     }
 }
@@ -118,6 +112,11 @@ impl Default for PressureSettings {
 #[derive(Default)]
 pub struct PressureSolver {
     pub settings: PressureSettings,
+    /// The viscous term's form, which sets the free-surface pressure of the incremental
+    /// scheme: the Laplacian lacks the normal viscous traction, so the surface pressure
+    /// relaxes towards 2η n·D*·n; the stress form's pairs carry it, so towards 0 (with
+    /// 2η n·D*·n as well, a cylinder carries 1.12 of 3ηε̇).
+    viscous_form: ViscousForm,
     matrix: Csr,
     pcg: Pcg,
     row_of: Vec<u32>,
@@ -172,9 +171,10 @@ fn normal_strain_rate<const D: usize>(
 }
 
 impl PressureSolver {
-    pub fn new(settings: PressureSettings) -> Self {
+    pub fn new(settings: PressureSettings, viscous_form: ViscousForm) -> Self {
         Self {
             settings,
+            viscous_form,
             ..Default::default()
         }
     }
@@ -229,7 +229,7 @@ impl PressureSolver {
                     value(i)
                 } else if r == NO_ROW {
                     if kind[i] == Kind::Fluid && surf[i] {
-                        let target = if s.viscous_surface_pressure {
+                        let target = if self.viscous_form == ViscousForm::Laplacian {
                             2.0 * eta[i] * normal_strain_rate(ctx, pos, vel, i)
                         } else {
                             0.0
