@@ -71,40 +71,44 @@ fn newtonian_block_carries_the_analytical_stress_cylinder() {
     );
 }
 
-/// Runs the five soils of the paper with the guideline's parameters in `dimension` at
-/// `spacing_m`; returns the worst |simulated/target − 1| and writes the table and the curves.
-fn five_soils(dimension: usize, spacing_m: f64) -> f64 {
-    let soils = [25.8e3, 39.5e3, 61.55e3, 100e3, 366.19e3];
+/// The paper's five soils (kPa values of its Table 4).
+const FIVE_SOILS_PA: [f64; 5] = [25.8e3, 39.5e3, 61.55e3, 100e3, 366.19e3];
+
+/// One soil's test with the guideline's parameters: target qu, peak stress, strain at peak,
+/// and the curve as (strain, stress) pairs.
+struct GuidelineRun {
+    qu_pa: f64,
+    peak_pa: f64,
+    strain_at_peak: f64,
+    curve: Vec<(f64, f64)>,
+}
+
+/// Writes the five soils' table and curves for `dimension`; returns the worst
+/// |simulated/target − 1|.
+fn report_five_soils(dimension: usize, runs: &[GuidelineRun]) -> f64 {
     let mut rows = Vec::new();
     let mut series = Vec::new();
     let mut worst: f64 = 0.0;
-    for &qu in &soils {
-        let law = uct::guideline_soil(qu).unwrap();
-        let s = UctSettings {
-            dimension,
-            spacing_m,
-            ..UctSettings::default()
-        };
-        let r = uct::run(&law, &s, |_, _| {}).unwrap();
-        let ratio = r.peak_stress_pa / qu;
+    for r in runs {
+        let ratio = r.peak_pa / r.qu_pa;
         println!(
             "{dimension}D qu {:.2} kPa: simulated {:.2} kPa ({:.3} qu) at {:.3} % strain",
-            qu / 1e3,
-            r.peak_stress_pa / 1e3,
+            r.qu_pa / 1e3,
+            r.peak_pa / 1e3,
             ratio,
             100.0 * r.strain_at_peak
         );
         rows.push(vec![
-            qu / 1e3,
-            r.peak_stress_pa / 1e3,
+            r.qu_pa / 1e3,
+            r.peak_pa / 1e3,
             100.0 * r.strain_at_peak,
         ]);
         series.push(Series {
-            label: format!("qu {:.1} kPa", qu / 1e3),
+            label: format!("qu {:.1} kPa", r.qu_pa / 1e3),
             points: r
                 .curve
                 .iter()
-                .map(|c| (100.0 * c.strain, c.stress_pa / qu))
+                .map(|(e, s)| (100.0 * e, s / r.qu_pa))
                 .collect(),
             style: Style::Line,
         });
@@ -139,15 +143,24 @@ fn five_soils(dimension: usize, spacing_m: f64) -> f64 {
 /// 0.899 qu, at 1.25 mm 0.912 (docs/verification-uct.md).
 #[test]
 fn five_soils_with_the_guideline_plane_strain() {
-    let worst = five_soils(2, 0.00125);
-    assert!(worst < 0.10, "worst soil off by {:.1} %", 100.0 * worst);
-}
-
-/// The five soils of the paper, 50 × 100 mm cylinder at the default 5 mm: within 10 % of
-/// the target.
-#[test]
-fn five_soils_with_the_guideline_cylinder() {
-    let worst = five_soils(3, 0.005);
+    let s = UctSettings {
+        dimension: 2,
+        spacing_m: 0.00125,
+        ..UctSettings::default()
+    };
+    let runs: Vec<GuidelineRun> = FIVE_SOILS_PA
+        .iter()
+        .map(|&qu| {
+            let r = uct::run(&uct::guideline_soil(qu).unwrap(), &s, |_, _| {}).unwrap();
+            GuidelineRun {
+                qu_pa: qu,
+                peak_pa: r.peak_stress_pa,
+                strain_at_peak: r.strain_at_peak,
+                curve: r.curve.iter().map(|c| (c.strain, c.stress_pa)).collect(),
+            }
+        })
+        .collect();
+    let worst = report_five_soils(2, &runs);
     assert!(worst < 0.10, "worst soil off by {:.1} %", 100.0 * worst);
 }
 
@@ -201,13 +214,16 @@ fn table_3_trend_higher_viscosity_higher_strength() {
     }
 }
 
-/// For each of the paper's five soils (default cylinder) the fit reaches 1 % of the target,
-/// records its history, and its fitted law, run again, gives the reported strength.
+/// For each of the paper's five soils (50 × 100 mm cylinder at the default 5 mm) the
+/// guideline's parameters, the fit's first evaluation, give qu within 10 %; the fit reaches
+/// 1 % of the target and records its history; and its fitted law, run again (the weakest
+/// soil, the one the fit moves most), gives the reported strength to the bit.
 #[test]
-fn fit_reaches_one_percent() {
+fn guideline_within_ten_percent_and_fit_within_one_percent() {
     let s = UctSettings::default();
     let mut rows = Vec::new();
-    for qu in [25.8e3, 39.5e3, 61.55e3, 100e3, 366.19e3] {
+    let mut guideline_runs = Vec::new();
+    for (k, qu) in FIVE_SOILS_PA.into_iter().enumerate() {
         let r = fit::fit(
             qu,
             guideline::YIELD_PARAMETER,
@@ -216,7 +232,18 @@ fn fit_reaches_one_percent() {
             |_| {},
         )
         .unwrap();
-        let again = uct::run(&r.fitted.rheology(), &s, |_, _| {}).unwrap();
+        let first = &r.iterations[0];
+        assert_eq!(first.parameters.yield_value_pa, qu / 2.0);
+        guideline_runs.push(GuidelineRun {
+            qu_pa: qu,
+            peak_pa: first.simulated_qu_pa,
+            strain_at_peak: first.strain_at_peak,
+            curve: first
+                .curve
+                .iter()
+                .map(|c| (c.strain, c.stress_pa))
+                .collect(),
+        });
         println!(
             "fit {:.2} kPa: τy {:.1} Pa ({:.3} qu/2), ηp {:.1} Pa·s → {:.3} kPa in {} simulations",
             qu / 1e3,
@@ -227,8 +254,10 @@ fn fit_reaches_one_percent() {
             r.iterations.len()
         );
         assert!((r.simulated_qu_pa / qu - 1.0).abs() <= fit::TOLERANCE);
-        assert_eq!(again.peak_stress_pa, r.simulated_qu_pa);
-        assert!(!r.iterations.is_empty());
+        if k == 0 {
+            let again = uct::run(&r.fitted.rheology(), &s, |_, _| {}).unwrap();
+            assert_eq!(again.peak_stress_pa, r.simulated_qu_pa);
+        }
         rows.push(vec![
             qu / 1e3,
             r.fitted.yield_value_pa,
@@ -241,5 +270,11 @@ fn fit_reaches_one_percent() {
         "uct-fit-five-soils-3d.csv",
         "target_qu_kpa,fitted_yield_value_pa,fitted_plastic_viscosity_pa_s,simulated_qu_kpa,simulations",
         &rows,
+    );
+    let worst = report_five_soils(3, &guideline_runs);
+    assert!(
+        worst < 0.10,
+        "guideline: worst soil off by {:.1} %",
+        100.0 * worst
     );
 }

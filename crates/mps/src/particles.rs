@@ -36,6 +36,9 @@ pub struct Particles<const D: usize> {
     pub shear_rate_per_s: Vec<f64>,
     /// The moving body a wall or dummy particle belongs to ([`NO_BODY`] for none).
     pub body: Vec<u16>,
+    /// The velocity the last implicit viscosity solve gave (before the pressure correction),
+    /// the next solve's initial guess; NaN until the particle's first solve.
+    pub viscous_velocity: Vec<Vect<D>>,
 }
 
 impl<const D: usize> Particles<D> {
@@ -61,6 +64,7 @@ impl<const D: usize> Particles<D> {
         self.viscosity_pa_s.push(0.0);
         self.shear_rate_per_s.push(0.0);
         self.body.push(NO_BODY);
+        self.viscous_velocity.push(Vect::<D>::repeat(f64::NAN));
     }
 
     /// Appends a wall or dummy particle `wall_distance_m` behind the wall surface.
@@ -112,6 +116,7 @@ impl<const D: usize> Particles<D> {
         apply(&mut self.viscosity_pa_s, order);
         apply(&mut self.shear_rate_per_s, order);
         apply(&mut self.body, order);
+        apply(&mut self.viscous_velocity, order);
     }
 }
 

@@ -10,21 +10,47 @@ use rayon::prelude::*;
 /// Rows per parallel work item in the vector kernels.
 const CHUNK: usize = 2048;
 
-/// A square sparse matrix in compressed-sparse-row form. Buffers are kept between steps.
+/// The rows `b · CHUNK ..` of a [`Csr`] matrix, in compressed-sparse-row form.
+#[derive(Clone, Debug, Default)]
+struct Chunk {
+    row_start: Vec<u32>,
+    col: Vec<u32>,
+    val: Vec<f64>,
+}
+
+impl Chunk {
+    fn clear(&mut self) {
+        self.row_start.clear();
+        self.row_start.push(0);
+        self.col.clear();
+        self.val.clear();
+    }
+
+    fn entries(&self, k: usize) -> impl Iterator<Item = (usize, f64)> + '_ {
+        let (a, e) = (self.row_start[k] as usize, self.row_start[k + 1] as usize);
+        self.col[a..e]
+            .iter()
+            .zip(&self.val[a..e])
+            .map(|(c, v)| (*c as usize, *v))
+    }
+}
+
+/// A square sparse matrix in compressed-sparse-row form, stored as blocks of `CHUNK` rows:
+/// each block is assembled and multiplied by one parallel work item, and its buffers are
+/// kept between steps, so assembly neither allocates nor copies once they have grown.
 #[derive(Clone, Debug, Default)]
 pub struct Csr {
-    pub row_start: Vec<u32>,
-    pub col: Vec<u32>,
-    pub val: Vec<f64>,
+    chunks: Vec<Chunk>,
+    rows: usize,
 }
 
 impl Csr {
     pub fn rows(&self) -> usize {
-        self.row_start.len().saturating_sub(1)
+        self.rows
     }
 
     pub fn nnz(&self) -> usize {
-        self.val.len()
+        self.chunks.iter().map(|c| c.val.len()).sum()
     }
 
     /// Assembles the matrix from per-row closures run in parallel: `row(i, cols, vals)` pushes
@@ -33,59 +59,89 @@ impl Csr {
     where
         F: Fn(usize, &mut Vec<u32>, &mut Vec<f64>) + Sync,
     {
-        let blocks: Vec<(Vec<u32>, Vec<u32>, Vec<f64>)> = (0..rows.div_ceil(CHUNK))
-            .into_par_iter()
-            .map(|b| {
-                let (lo, hi) = (b * CHUNK, ((b + 1) * CHUNK).min(rows));
-                let mut counts = Vec::with_capacity(hi - lo);
-                let mut cols = Vec::new();
-                let mut vals = Vec::new();
-                for i in lo..hi {
-                    let before = cols.len();
-                    row(i, &mut cols, &mut vals);
-                    counts.push((cols.len() - before) as u32);
-                }
-                (counts, cols, vals)
-            })
-            .collect();
-        self.row_start.clear();
-        self.row_start.push(0);
-        self.col.clear();
-        self.val.clear();
-        for (counts, cols, vals) in blocks {
-            for c in counts {
-                let last = *self.row_start.last().unwrap();
-                self.row_start.push(last + c);
+        self.prepare(rows);
+        self.chunks.par_iter_mut().enumerate().for_each(|(b, c)| {
+            for i in b * CHUNK..((b + 1) * CHUNK).min(rows) {
+                row(i, &mut c.col, &mut c.val);
+                c.row_start.push(c.col.len() as u32);
             }
-            self.col.extend_from_slice(&cols);
-            self.val.extend_from_slice(&vals);
-        }
+        });
+    }
+
+    /// Assembles a matrix of `items · block` rows from per-item closures run in parallel:
+    /// `item(k, cols, vals)` pushes the entries of row `k · block + a` into `cols[a]` and
+    /// `vals[a]`. One call per particle fills all its components' rows from one neighbour
+    /// loop. An item whose rows straddle two blocks of `CHUNK` rows is computed by both, each
+    /// keeping its own rows, so the blocks stay those of [`dot`].
+    pub fn assemble_blocks<F>(&mut self, items: usize, block: usize, item: F)
+    where
+        F: Fn(usize, &mut [Vec<u32>], &mut [Vec<f64>]) + Sync,
+    {
+        let rows = items * block;
+        self.prepare(rows);
+        self.chunks.par_iter_mut().enumerate().for_each(|(b, c)| {
+            let (lo, hi) = (b * CHUNK, ((b + 1) * CHUNK).min(rows));
+            let mut row_cols = vec![Vec::new(); block];
+            let mut row_vals = vec![Vec::new(); block];
+            for k in lo / block..hi.div_ceil(block) {
+                row_cols.iter_mut().for_each(Vec::clear);
+                row_vals.iter_mut().for_each(Vec::clear);
+                item(k, &mut row_cols, &mut row_vals);
+                for (a, (cols, vals)) in row_cols.iter().zip(&row_vals).enumerate() {
+                    debug_assert_eq!(cols.len(), vals.len());
+                    if (lo..hi).contains(&(k * block + a)) {
+                        c.col.extend_from_slice(cols);
+                        c.val.extend_from_slice(vals);
+                        c.row_start.push(c.col.len() as u32);
+                    }
+                }
+            }
+        });
+    }
+
+    /// Empties the matrix for `rows` rows, keeping the blocks' buffers.
+    fn prepare(&mut self, rows: usize) {
+        self.rows = rows;
+        self.chunks
+            .resize_with(rows.div_ceil(CHUNK), Chunk::default);
+        self.chunks.iter_mut().for_each(Chunk::clear);
     }
 
     /// y = A x, row-parallel.
     pub fn mul(&self, x: &[f64], y: &mut [f64]) {
-        y.par_chunks_mut(CHUNK).enumerate().for_each(|(b, ys)| {
-            for (k, yi) in ys.iter_mut().enumerate() {
-                let i = b * CHUNK + k;
-                let (a, e) = (self.row_start[i] as usize, self.row_start[i + 1] as usize);
-                let mut s = 0.0;
-                for (c, v) in self.col[a..e].iter().zip(&self.val[a..e]) {
-                    s += v * x[*c as usize];
+        self.mul_dot(x, y);
+    }
+
+    /// y = A x, and returns x · y summed as `dot` sums (the same chunks in the same order),
+    /// in one pass.
+    fn mul_dot(&self, x: &[f64], y: &mut [f64]) -> f64 {
+        let partial: Vec<f64> = y
+            .par_chunks_mut(CHUNK)
+            .zip(&self.chunks)
+            .enumerate()
+            .map(|(b, (ys, c))| {
+                let mut xy = 0.0;
+                for (k, yi) in ys.iter_mut().enumerate() {
+                    let s = c.entries(k).fold(0.0, |s, (j, v)| s + v * x[j]);
+                    *yi = s;
+                    xy += x[b * CHUNK + k] * s;
                 }
-                *yi = s;
-            }
-        });
+                xy
+            })
+            .collect();
+        partial.iter().sum()
     }
 
     /// The diagonal entries (zero where a row stores none).
     pub fn diagonal(&self, out: &mut Vec<f64>) {
         out.clear();
-        out.extend((0..self.rows()).map(|i| {
-            let (a, e) = (self.row_start[i] as usize, self.row_start[i + 1] as usize);
-            (a..e)
-                .find(|&k| self.col[k] as usize == i)
-                .map_or(0.0, |k| self.val[k])
-        }));
+        for (b, c) in self.chunks.iter().enumerate() {
+            out.extend((0..c.row_start.len() - 1).map(|k| {
+                c.entries(k)
+                    .find(|&(j, _)| j == b * CHUNK + k)
+                    .map_or(0.0, |(_, v)| v)
+            }));
+        }
     }
 }
 
@@ -164,28 +220,18 @@ impl Pcg {
         let mut rel = dot(&self.r, &self.r).sqrt() / bnorm;
         let mut it = 0;
         while rel > s.relative_tolerance && it < s.max_iterations {
-            a.mul(&self.p, &mut self.q);
-            let pq = dot(&self.p, &self.q);
+            let pq = a.mul_dot(&self.p, &mut self.q);
             if pq <= 0.0 {
                 break;
             }
-            let alpha = rz / pq;
-            x.par_iter_mut()
-                .zip(&self.p)
-                .for_each(|(x, p)| *x += alpha * p);
-            self.r
-                .par_iter_mut()
-                .zip(&self.q)
-                .for_each(|(r, q)| *r -= alpha * q);
-            precondition(&mut self.z, &self.r, &self.inv_diag);
-            let rz_new = dot(&self.r, &self.z);
+            let (rz_new, rr) = self.update(x, rz / pq);
             let beta = rz_new / rz;
             rz = rz_new;
             self.p
                 .par_iter_mut()
                 .zip(&self.z)
                 .for_each(|(p, z)| *p = z + beta * *p);
-            rel = dot(&self.r, &self.r).sqrt() / bnorm;
+            rel = rr.sqrt() / bnorm;
             it += 1;
         }
         SolveStats {
@@ -193,6 +239,35 @@ impl Pcg {
             relative_residual: rel,
             converged: rel <= s.relative_tolerance,
         }
+    }
+
+    /// One pass of the CG update: x += α p, r −= α q, z = M⁻¹ r; returns r · z and r · r,
+    /// each summed as `dot` sums (fixed chunks, in order), so the result does not depend on
+    /// the thread count.
+    fn update(&mut self, x: &mut [f64], alpha: f64) -> (f64, f64) {
+        let partial: Vec<(f64, f64)> = x
+            .par_chunks_mut(CHUNK)
+            .zip(self.r.par_chunks_mut(CHUNK))
+            .zip(self.z.par_chunks_mut(CHUNK))
+            .zip(self.p.par_chunks(CHUNK))
+            .zip(self.q.par_chunks(CHUNK))
+            .zip(self.inv_diag.par_chunks(CHUNK))
+            .map(|(((((x, r), z), p), q), d)| {
+                let (mut rz, mut rr) = (0.0, 0.0);
+                for k in 0..x.len() {
+                    x[k] += alpha * p[k];
+                    r[k] -= alpha * q[k];
+                    z[k] = r[k] * d[k];
+                    rz += r[k] * z[k];
+                    rr += r[k] * r[k];
+                }
+                (rz, rr)
+            })
+            .collect();
+        (
+            partial.iter().map(|p| p.0).sum(),
+            partial.iter().map(|p| p.1).sum(),
+        )
     }
 }
 
@@ -231,6 +306,45 @@ mod tests {
             let exact = (i as f64 + 1.0) * (n - i) as f64 / 2.0;
             assert!((xi - exact).abs() < 1e-6 * exact, "{i}: {xi} vs {exact}");
         }
+    }
+
+    /// Block assembly (three rows an item, items straddling the CHUNK-row blocks) gives the
+    /// matrix that row assembly gives.
+    #[test]
+    fn block_assembly_matches_row_assembly() {
+        let (items, block) = (3000, 3);
+        let n = items * block;
+        let entry = |i: usize, j: usize| 1.0 + ((i * 7 + j * 3) % 11) as f64;
+        let neighbours = |i: usize| [i.saturating_sub(4), i, (i + 5).min(n - 1)];
+        let mut rows = Csr::default();
+        rows.assemble(n, |i, c, v| {
+            for j in neighbours(i) {
+                c.push(j as u32);
+                v.push(entry(i, j));
+            }
+        });
+        let mut blocks = Csr::default();
+        blocks.assemble_blocks(items, block, |k, c, v| {
+            for a in 0..block {
+                let i = k * block + a;
+                for j in neighbours(i) {
+                    c[a].push(j as u32);
+                    v[a].push(entry(i, j));
+                }
+            }
+        });
+        assert_eq!(blocks.rows(), n);
+        assert_eq!(blocks.nnz(), rows.nnz());
+        let x: Vec<f64> = (0..n).map(|i| (i as f64).cos()).collect();
+        let (mut y1, mut y2) = (vec![0.0; n], vec![0.0; n]);
+        rows.mul(&x, &mut y1);
+        blocks.mul(&x, &mut y2);
+        assert_eq!(y1, y2);
+        let (mut d1, mut d2) = (Vec::new(), Vec::new());
+        rows.diagonal(&mut d1);
+        blocks.diagonal(&mut d2);
+        assert_eq!(d1, d2);
+        assert_eq!(d1[7], entry(7, 7));
     }
 
     #[test]

@@ -289,6 +289,19 @@ impl<const D: usize> ExplicitTerm<D> for ExplicitViscosity {
     }
 }
 
+/// The initial guess of a particle's implicit viscous velocity: the last solve's answer,
+/// which in slow viscous flow is much closer than the current velocity (the pressure
+/// correction removed the part the viscous solve builds again: in the compression test the
+/// iterations fall from 99 to 27 a step), or the current velocity before the first solve.
+fn initial_guess<const D: usize>(p: &Particles<D>, i: usize) -> Vect<D> {
+    let last = p.viscous_velocity[i];
+    if last[0].is_nan() {
+        p.velocity[i]
+    } else {
+        last
+    }
+}
+
 /// Backward-Euler viscosity, ρ_i u_i − Δt c Σ_j η_ij P(u_j − u_i) w_ij = ρ_i u'_i, one
 /// symmetric positive definite system (the wall terms go to the diagonal and the right-hand
 /// side), solved by Jacobi-PCG from the current velocity: for the Laplacian one matrix for
@@ -441,7 +454,7 @@ impl ImplicitViscosity {
         let mut worst = SolveStats::default();
         for axis in 0..D {
             solution.clear();
-            solution.extend(unknowns.iter().map(|&i| p.velocity[i as usize][axis]));
+            solution.extend(unknowns.iter().map(|&i| initial_guess(p, i as usize)[axis]));
             let stats = pcg.solve(matrix, &rhs[axis * n..(axis + 1) * n], solution, *solver);
             if stats.iterations >= worst.iterations {
                 worst = stats;
@@ -449,6 +462,9 @@ impl ImplicitViscosity {
             for (row, &i) in unknowns.iter().enumerate() {
                 p.velocity[i as usize][axis] = solution[row];
             }
+        }
+        for &i in unknowns {
+            p.viscous_velocity[i as usize] = p.velocity[i as usize];
         }
         worst
     }
@@ -474,14 +490,14 @@ impl ImplicitViscosity {
         let (unknowns, row_of) = (&*unknowns, &*row_of);
         let pp = &*p;
         let walls = Self::wall_terms(ViscousForm::Stress, ctx, pp, unknowns, row_of);
-        matrix.assemble(unknowns.len() * D, |unknown, cols, vals| {
-            let (row, a) = (unknown / D, unknown % D);
+        matrix.assemble_blocks(unknowns.len(), D, |row, cols, vals| {
             let i = unknowns[row] as usize;
-            let at = cols.len();
-            for b in 0..D {
-                cols.push((row * D + b) as u32);
-                let mass = if a == b { ctx.density(pp, i) } else { 0.0 };
-                vals.push(mass + walls[row].0[(a, b)]);
+            for a in 0..D {
+                for b in 0..D {
+                    cols[a].push((row * D + b) as u32);
+                    let mass = if a == b { ctx.density(pp, i) } else { 0.0 };
+                    vals[a].push(mass + walls[row].0[(a, b)]);
+                }
             }
             for_each_within(
                 ctx.domain,
@@ -492,11 +508,13 @@ impl ImplicitViscosity {
                 |j, r, r2, w| {
                     if row_of[j] != NO_ROW {
                         let k = scale * pair_viscosity(pp, i, j) * w / r2;
-                        for b in 0..D {
-                            let v = k * r[a] * r[b];
-                            vals[at + b] += v;
-                            cols.push((row_of[j] as usize * D + b) as u32);
-                            vals.push(-v);
+                        for a in 0..D {
+                            for b in 0..D {
+                                let v = k * r[a] * r[b];
+                                vals[a][b] += v;
+                                cols[a].push((row_of[j] as usize * D + b) as u32);
+                                vals[a].push(-v);
+                            }
                         }
                     }
                 },
@@ -509,16 +527,17 @@ impl ImplicitViscosity {
             (0..D).map(move |a| rho * pp.velocity[i][a] + push[a])
         }));
         solution.clear();
-        solution.extend(
-            unknowns
-                .iter()
-                .flat_map(|&i| (0..D).map(move |a| pp.velocity[i as usize][a])),
-        );
+        solution.extend(unknowns.iter().flat_map(|&i| {
+            let i = i as usize;
+            (0..D).map(move |a| initial_guess(pp, i)[a])
+        }));
         let stats = pcg.solve(matrix, rhs, solution, *solver);
         for (row, &i) in unknowns.iter().enumerate() {
+            let i = i as usize;
             for a in 0..D {
-                p.velocity[i as usize][a] = solution[row * D + a];
+                p.velocity[i][a] = solution[row * D + a];
             }
+            p.viscous_velocity[i] = p.velocity[i];
         }
         stats
     }
