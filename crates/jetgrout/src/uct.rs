@@ -253,6 +253,8 @@ fn build<const D: usize>(
     config.max_time_step_s = s.strain_per_step / s.strain_rate_per_s;
     config.shear_rate_invariant = s.invariant;
     config.viscous_form = s.viscous_form;
+    // Slow creep: the last solve's velocities are the better start (docs/performance.md).
+    config.viscous_warm_start = true;
     // Viscous stresses, not inertia, set the pressure here (see the pressure module), and the
     // platens' pressures follow the specimen's.
     // The stress form carries the viscous traction at the surface and the platens itself, so

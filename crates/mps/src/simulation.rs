@@ -77,6 +77,12 @@ pub struct Config<const D: usize> {
     pub viscosity: ViscosityScheme,
     /// The discrete viscous operator: the MPS Laplacian or the stress form.
     pub viscous_form: ViscousForm,
+    /// Start each implicit viscosity solve from the velocity the last solve gave the particle
+    /// (see `terms::viscosity`): in slow viscous flow, as in the compression test, it cuts
+    /// the iterations by 4. Off by default: it moves results within the solver tolerance, and
+    /// the default jet grouting case, so perturbed, blew up at t = 0.249 s
+    /// (docs/performance.md).
+    pub viscous_warm_start: bool,
     /// How the strain-rate tensor becomes the shear rate of the rheology laws.
     pub shear_rate_invariant: ShearRateInvariant,
     /// Smagorinsky constant C_s of the sub-particle-scale eddy viscosity (`None`: off). With
@@ -124,6 +130,7 @@ impl<const D: usize> Config<D> {
                 max_iterations: 5000,
             }),
             viscous_form: ViscousForm::default(),
+            viscous_warm_start: false,
             shear_rate_invariant: ShearRateInvariant::default(),
             smagorinsky: None,
         }
@@ -244,9 +251,9 @@ impl<const D: usize> Simulation<D> {
             other => other,
         };
         let implicit_viscosity = match scheme {
-            ViscosityScheme::Implicit(solver) | ViscosityScheme::Auto(solver) => {
-                Some(ImplicitViscosity::new(solver, config.viscous_form))
-            }
+            ViscosityScheme::Implicit(solver) | ViscosityScheme::Auto(solver) => Some(
+                ImplicitViscosity::new(solver, config.viscous_form, config.viscous_warm_start),
+            ),
             ViscosityScheme::Explicit => {
                 explicit.push(Box::new(ExplicitViscosity {
                     form: config.viscous_form,

@@ -289,13 +289,14 @@ impl<const D: usize> ExplicitTerm<D> for ExplicitViscosity {
     }
 }
 
-/// The initial guess of a particle's implicit viscous velocity: the last solve's answer,
-/// which in slow viscous flow is much closer than the current velocity (the pressure
-/// correction removed the part the viscous solve builds again: in the compression test the
-/// iterations fall from 99 to 27 a step), or the current velocity before the first solve.
-fn initial_guess<const D: usize>(p: &Particles<D>, i: usize) -> Vect<D> {
+/// The initial guess of a particle's implicit viscous velocity: with `warm` the last
+/// solve's answer, which in slow viscous flow is much closer than the current velocity (the
+/// pressure correction removed the part the viscous solve builds again: in the compression
+/// test the iterations fall from 99 to 26 a step); else, or before the first solve, the
+/// current velocity.
+fn initial_guess<const D: usize>(p: &Particles<D>, i: usize, warm: bool) -> Vect<D> {
     let last = p.viscous_velocity[i];
-    if last[0].is_nan() {
+    if !warm || last[0].is_nan() {
         p.velocity[i]
     } else {
         last
@@ -310,6 +311,8 @@ fn initial_guess<const D: usize>(p: &Particles<D>, i: usize) -> Vect<D> {
 pub struct ImplicitViscosity {
     pub solver: SolverSettings,
     pub form: ViscousForm,
+    /// Start from the last solve's velocities ([`initial_guess`]).
+    pub warm_start: bool,
     matrix: Csr,
     pcg: Pcg,
     unknowns: Vec<u32>,
@@ -321,10 +324,11 @@ pub struct ImplicitViscosity {
 const NO_ROW: u32 = u32::MAX;
 
 impl ImplicitViscosity {
-    pub fn new(solver: SolverSettings, form: ViscousForm) -> Self {
+    pub fn new(solver: SolverSettings, form: ViscousForm, warm_start: bool) -> Self {
         Self {
             solver,
             form,
+            warm_start,
             matrix: Csr::default(),
             pcg: Pcg::default(),
             unknowns: Vec::new(),
@@ -412,8 +416,10 @@ impl ImplicitViscosity {
             row_of,
             rhs,
             solution,
+            warm_start,
             ..
         } = self;
+        let warm = *warm_start;
         let re = ctx.kernel.re_lap;
         let scale = ctx.dt * ctx.kernel.laplacian_coefficient();
         let (unknowns, row_of) = (&*unknowns, &*row_of);
@@ -454,7 +460,11 @@ impl ImplicitViscosity {
         let mut worst = SolveStats::default();
         for axis in 0..D {
             solution.clear();
-            solution.extend(unknowns.iter().map(|&i| initial_guess(p, i as usize)[axis]));
+            solution.extend(
+                unknowns
+                    .iter()
+                    .map(|&i| initial_guess(p, i as usize, warm)[axis]),
+            );
             let stats = pcg.solve(matrix, &rhs[axis * n..(axis + 1) * n], solution, *solver);
             if stats.iterations >= worst.iterations {
                 worst = stats;
@@ -483,8 +493,10 @@ impl ImplicitViscosity {
             row_of,
             rhs,
             solution,
+            warm_start,
             ..
         } = self;
+        let warm = *warm_start;
         let re = ctx.kernel.re_lap;
         let scale = ctx.dt * ctx.kernel.stress_coefficient();
         let (unknowns, row_of) = (&*unknowns, &*row_of);
@@ -529,7 +541,7 @@ impl ImplicitViscosity {
         solution.clear();
         solution.extend(unknowns.iter().flat_map(|&i| {
             let i = i as usize;
-            (0..D).map(move |a| initial_guess(pp, i)[a])
+            (0..D).map(move |a| initial_guess(pp, i, warm)[a])
         }));
         let stats = pcg.solve(matrix, rhs, solution, *solver);
         for (row, &i) in unknowns.iter().enumerate() {
