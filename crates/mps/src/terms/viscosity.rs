@@ -303,9 +303,17 @@ fn initial_guess<const D: usize>(p: &Particles<D>, i: usize, warm: bool) -> Vect
     }
 }
 
+/// Keeps the solved velocities of `unknowns` as their next initial guess.
+fn remember<const D: usize>(p: &mut Particles<D>, unknowns: &[u32]) {
+    for &i in unknowns {
+        p.viscous_velocity[i as usize] = p.velocity[i as usize];
+    }
+}
+
 /// Backward-Euler viscosity, ρ_i u_i − Δt c Σ_j η_ij P(u_j − u_i) w_ij = ρ_i u'_i, one
 /// symmetric positive definite system (the wall terms go to the diagonal and the right-hand
-/// side), solved by Jacobi-PCG from the current velocity: for the Laplacian one matrix for
+/// side), solved by Jacobi-PCG from the current velocity (or, with `warm_start`, from the
+/// last solve's, [`initial_guess`]): for the Laplacian one matrix for
 /// every component in turn, for the stress form one system of all components (unknown
 /// D·row + axis).
 pub struct ImplicitViscosity {
@@ -473,8 +481,8 @@ impl ImplicitViscosity {
                 p.velocity[i as usize][axis] = solution[row];
             }
         }
-        for &i in unknowns {
-            p.viscous_velocity[i as usize] = p.velocity[i as usize];
+        if warm {
+            remember(p, unknowns);
         }
         worst
     }
@@ -540,16 +548,17 @@ impl ImplicitViscosity {
         }));
         solution.clear();
         solution.extend(unknowns.iter().flat_map(|&i| {
-            let i = i as usize;
-            (0..D).map(move |a| initial_guess(pp, i, warm)[a])
+            let guess = initial_guess(pp, i as usize, warm);
+            (0..D).map(move |a| guess[a])
         }));
         let stats = pcg.solve(matrix, rhs, solution, *solver);
         for (row, &i) in unknowns.iter().enumerate() {
-            let i = i as usize;
             for a in 0..D {
-                p.velocity[i][a] = solution[row * D + a];
+                p.velocity[i as usize][a] = solution[row * D + a];
             }
-            p.viscous_velocity[i] = p.velocity[i];
+        }
+        if warm {
+            remember(p, unknowns);
         }
         stats
     }
