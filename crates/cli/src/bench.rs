@@ -2,8 +2,8 @@
 //! dam-break cases at several resolutions and of the 3D tank with the Table 2 materials (the
 //! rigid ground, 8.5e7 Pa·s), on all cores. Fixed end times keep each run to seconds.
 
-use jetgrout::case::Case;
 use jetgrout::cases;
+use jetgrout::model::Case;
 use jetgrout::run::{self as runner, RunOptions};
 
 /// (embedded case, spacing in m, simulated seconds).

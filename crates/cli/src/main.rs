@@ -7,9 +7,9 @@ mod soil;
 
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
-use jetgrout::case::Case;
 use jetgrout::cases;
 use jetgrout::guideline::{self, SoilParameters};
+use jetgrout::model::Case;
 use jetgrout::run::{Progress, RunOptions, Summary, run};
 use jetgrout::spray::Spray;
 use jetgrout::units::{self, Dimension};

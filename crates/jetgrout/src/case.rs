@@ -2,8 +2,11 @@
 //! its line. See docs/case-file.md for every key.
 
 use crate::library;
-use crate::reduction::{MIN_DYNAMIC_PRESSURE_OVER_YIELD, Reduction};
-use crate::soilcrete::{ColumnSpec, Plane};
+use crate::model::{
+    BodySpec, Case, ColumnSpec, MaterialSpec, NozzleSpec, Numerics, Plane, Reduction, Region,
+    RegionKind, RegionShape, SpraySpec, StageSpec,
+};
+use crate::reduction::MIN_DYNAMIC_PRESSURE_OVER_YIELD;
 use crate::units::{Dimension, Quantity, to_si};
 use mps::Rheology;
 use mps::mesh::TriangleMesh;
@@ -167,89 +170,6 @@ struct RawRegion {
     offset: Option<Spanned<Vec<Quantity>>>,
 }
 
-/// The geometry of a region, in SI units.
-#[derive(Clone, Debug, PartialEq)]
-pub enum RegionShape {
-    Box {
-        min: Vec<f64>,
-        max: Vec<f64>,
-    },
-    Cylinder {
-        base: Vec<f64>,
-        axis: Vec<f64>,
-        radius_m: f64,
-        height_m: f64,
-    },
-    Tank {
-        inner_min: Vec<f64>,
-        inner_max: Vec<f64>,
-        open_top: bool,
-    },
-    /// A disc in 2D, a sphere in 3D.
-    Ball {
-        centre: Vec<f64>,
-        radius_m: f64,
-    },
-    /// A closed triangle mesh read from an STL file (3D), in metres.
-    Mesh(Arc<TriangleMesh>),
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum RegionKind {
-    Fluid,
-    Wall,
-    /// Empty space cut out of the fluid regions before it (a borehole).
-    Void,
-    /// Fluid that enters it leaves the model, counted per material (mud escaping up a
-    /// borehole that a horizontal slab does not resolve).
-    Outlet,
-}
-
-#[derive(Clone, Debug, PartialEq)]
-pub struct Region {
-    pub kind: RegionKind,
-    pub shape: RegionShape,
-    /// Index into [`Case::materials`] (0 for voids and outlets, which have none).
-    pub material: usize,
-    /// Index into [`Case::bodies`] for a wall that moves.
-    pub body: Option<usize>,
-}
-
-/// A rigid body: walls that move with a constant velocity and turn about a vertical axis
-/// (in 2D, about the axis normal to the plane).
-#[derive(Clone, Debug, PartialEq)]
-pub struct BodySpec {
-    pub name: String,
-    /// A point of the rotation axis at t = 0.
-    pub centre_m: Vec<f64>,
-    pub velocity_m_per_s: Vec<f64>,
-    pub angular_velocity_rad_per_s: f64,
-}
-
-/// One stage of the process schedule (Table 1): for `duration_s`, the body moves along the
-/// vertical axis at `vertical_speed_m_per_s` (negative: boring down) and turns at
-/// `angular_velocity_rad_per_s`, and its nozzles spray `spray` (or nothing).
-#[derive(Clone, Debug, PartialEq)]
-pub struct StageSpec {
-    pub name: String,
-    pub duration_s: f64,
-    /// Index into [`Case::bodies`].
-    pub body: usize,
-    pub vertical_speed_m_per_s: f64,
-    pub angular_velocity_rad_per_s: f64,
-    pub spray: Option<SpraySpec>,
-}
-
-/// What a stage's nozzles spray: material, jet speed (from the pressure, Eq. 1) and flow.
-#[derive(Clone, Debug, PartialEq)]
-pub struct SpraySpec {
-    /// Index into [`Case::materials`].
-    pub material: usize,
-    pub speed_m_per_s: f64,
-    /// Total flow, shared equally by the body's nozzles.
-    pub flow_m3_per_s: f64,
-}
-
 #[derive(Deserialize, Debug)]
 #[serde(deny_unknown_fields)]
 struct RawStage {
@@ -270,120 +190,6 @@ struct RawBody {
     centre: Spanned<Vec<Quantity>>,
     velocity: Option<Spanned<Vec<Quantity>>>,
     rotation: Option<Q>,
-}
-
-#[derive(Clone, Debug, PartialEq)]
-pub struct MaterialSpec {
-    pub name: String,
-    pub density_kg_per_m3: f64,
-    pub rheology: Rheology,
-    pub surface_tension_n_per_m: f64,
-}
-
-/// Numerical settings, in SI; defaults in [`Numerics::default`].
-#[derive(Clone, Debug, PartialEq)]
-pub struct Numerics {
-    pub re_number_density: f64,
-    pub re_laplacian: f64,
-    pub source_blend: f64,
-    pub max_density_error: f64,
-    pub compressibility_per_pa: f64,
-    pub ppe_tolerance: f64,
-    pub ppe_max_iterations: usize,
-    pub clamp_negative_pressure: bool,
-    /// `true`: the corrected gradient; `false`: Koshizuka's minimum-pressure gradient.
-    pub corrected_gradient: bool,
-    /// `true`: wall pressures extrapolated from the fluid; `false`: solved.
-    pub extrapolated_wall_pressure: bool,
-    /// `true`: the rotational incremental scheme with a traction-free surface; `false`: the
-    /// classic projection.
-    pub incremental_pressure: bool,
-    /// `true`: the stress form ∇·(2ηD) of the viscous term (and, in the incremental scheme,
-    /// p = 0 at free surfaces); `false`: the MPS Laplacian η∇²u.
-    pub stress_viscosity: bool,
-    /// Smagorinsky constant of the sub-particle-scale turbulence model (0: off).
-    pub smagorinsky: f64,
-    /// Shifting coefficient A (0: off).
-    pub shifting: f64,
-    /// Pair repulsion λ ([`mps::terms::repulsion`]; 0: off).
-    pub pair_repulsion: f64,
-    pub collision: bool,
-    pub collision_distance: f64,
-    pub restitution: f64,
-    pub surface_number_density_ratio: f64,
-    pub surface_neighbour_ratio: f64,
-    pub neighbour_skin: f64,
-    pub reorder_every: u64,
-    pub max_velocity_m_per_s: f64,
-}
-
-impl Default for Numerics {
-    fn default() -> Self {
-        Self {
-            re_number_density: 2.1,
-            re_laplacian: 3.1,
-            source_blend: 0.05,
-            max_density_error: 0.2,
-            compressibility_per_pa: 0.45e-9,
-            ppe_tolerance: 1e-6,
-            ppe_max_iterations: 2000,
-            clamp_negative_pressure: true,
-            corrected_gradient: false,
-            extrapolated_wall_pressure: false,
-            incremental_pressure: false,
-            stress_viscosity: false,
-            smagorinsky: 0.0,
-            shifting: 0.0,
-            pair_repulsion: 0.0,
-            collision: true,
-            collision_distance: 0.5,
-            restitution: 0.2,
-            surface_number_density_ratio: 0.97,
-            surface_neighbour_ratio: 0.85,
-            neighbour_skin: 0.3,
-            reorder_every: 25,
-            max_velocity_m_per_s: 500.0,
-        }
-    }
-}
-
-/// A checked case, all quantities in SI.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Case {
-    pub name: String,
-    pub description: String,
-    pub dimension: usize,
-    pub spacing_m: f64,
-    pub end_time_s: f64,
-    pub gravity_m_per_s2: Vec<f64>,
-    pub domain_min: Vec<f64>,
-    pub domain_max: Vec<f64>,
-    pub periodic: Vec<bool>,
-    pub max_time_step_s: f64,
-    pub min_time_step_s: f64,
-    /// The start-up ramp: the first step, each later one at most 5 % longer
-    /// ([`mps::Config::first_time_step_s`]); `None` starts at the full step.
-    pub first_time_step_s: Option<f64>,
-    pub courant: f64,
-    pub numerics: Numerics,
-    /// Interval between VTK frames (s).
-    pub vtk_every_s: Option<f64>,
-    /// Interval between CSV frames (s).
-    pub csv_every_s: Option<f64>,
-    pub materials: Vec<MaterialSpec>,
-    pub regions: Vec<Region>,
-    pub nozzles: Vec<NozzleSpec>,
-    pub bodies: Vec<BodySpec>,
-    /// The process schedule, in order; empty: bodies keep their own motion, nozzles their
-    /// own `start`/`end`.
-    pub stages: Vec<StageSpec>,
-    /// How to find and measure the soilcrete column (`[column]`), if the case makes one.
-    pub column: Option<ColumnSpec>,
-    /// The reduced model (`[reduction]`), already applied to the nozzles, stages, bodies and
-    /// times above; `None` for a faithful case.
-    pub reduction: Option<Reduction>,
-    /// Legal but doubtful settings, for the user to read (the CLI prints them).
-    pub warnings: Vec<String>,
 }
 
 /// Above this yield parameter the guideline finds that soil does not keep its shape.
@@ -1372,25 +1178,6 @@ fn material_index(
             library::names().join(", ")
         ),
     )
-}
-
-/// An inflow nozzle: where, which way, how wide, how fast, how much, and when.
-#[derive(Clone, Debug, PartialEq)]
-pub struct NozzleSpec {
-    /// Index into [`Case::materials`].
-    pub material: usize,
-    pub position_m: Vec<f64>,
-    /// Unit vector.
-    pub direction: Vec<f64>,
-    pub diameter_m: f64,
-    /// Jet speed: given, or √(2P/ρ) from a pressure (Eq. 1).
-    pub speed_m_per_s: f64,
-    /// Volume flow (m³/s; m²/s in 2D): given, or A v (Eq. 2).
-    pub flow_m3_per_s: f64,
-    pub start_s: f64,
-    pub end_s: f64,
-    /// Index into [`Case::bodies`] of the body it is mounted on.
-    pub body: Option<usize>,
 }
 
 #[derive(Deserialize, Debug)]

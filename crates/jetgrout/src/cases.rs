@@ -73,7 +73,7 @@ pub fn names() -> Vec<&'static str> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::case::Case;
+    use crate::model::Case;
 
     #[test]
     fn every_embedded_case_parses() {

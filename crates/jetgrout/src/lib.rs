@@ -6,6 +6,7 @@ pub mod cases;
 pub mod fit;
 pub mod guideline;
 pub mod library;
+pub mod model;
 pub mod pictures;
 pub mod plots;
 pub mod reduction;

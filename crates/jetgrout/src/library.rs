@@ -1,7 +1,7 @@
 //! The material library: Table 2 of the reference paper, by name, for case files
 //! (`material = "ground-60kPa"` in a region, with no `[materials]` table needed).
 
-use crate::case::MaterialSpec;
+use crate::model::MaterialSpec;
 use mps::Rheology;
 
 /// Names of the library materials.

@@ -3,8 +3,9 @@
 //! section, revolved about the rod axis), a side section through the rod axis, views of the
 //! column from four sides (Figure 14) and the diameter against depth.
 
+use crate::model::Plane;
 use crate::plots::{self, Layer, Plot, PlotError, Series, Style};
-use crate::soilcrete::{self, Column, Plane, Tracker};
+use crate::soilcrete::{self, Column, Tracker};
 use mps::{Kind, NO_BODY, Simulation};
 use std::f64::consts::{FRAC_PI_2, PI};
 use std::path::{Path, PathBuf};
@@ -275,7 +276,7 @@ pub fn write<const D: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::case::Case;
+    use crate::model::Case;
     use crate::run::build;
 
     /// A 3D block of ground holding a slurry cylinder (r = 0.1 m, 0.2 m high) round a rod:

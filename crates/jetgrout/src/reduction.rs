@@ -16,14 +16,7 @@
 //! With `F_j = F_t` the grout volume per metre of column is the real one; otherwise it is
 //! `F_j/F_t` times the real one.
 
-use crate::case::Case;
-
-/// The two factors (both ≥ 1; 1 is the faithful model).
-#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
-pub struct Reduction {
-    pub jet_factor: f64,
-    pub time_factor: f64,
-}
+use crate::model::{Case, Reduction};
 
 /// The reduced jet's dynamic pressure at the nozzle, ρv²/2, should exceed the ground's yield
 /// value this many times: then its potential core is at most half the analytical reach
@@ -133,11 +126,11 @@ flow = 0.5425
         );
         let (f, r) = (&faithful.stages[0], &reduced.stages[0]);
         let (fs, rs) = (f.spray.as_ref().unwrap(), r.spray.as_ref().unwrap());
-        let momentum = |s: &crate::case::SpraySpec| s.flow_m3_per_s * s.speed_m_per_s;
+        let momentum = |s: &crate::model::SpraySpec| s.flow_m3_per_s * s.speed_m_per_s;
         assert!((momentum(rs) / momentum(fs) - 1.0).abs() < 1e-12);
         assert!((rs.speed_m_per_s * 4.0 / fs.speed_m_per_s - 1.0).abs() < 1e-12);
         // The path is kept: the same lift and the same revolutions.
-        let lift = |s: &crate::case::StageSpec| s.duration_s * s.vertical_speed_m_per_s;
+        let lift = |s: &crate::model::StageSpec| s.duration_s * s.vertical_speed_m_per_s;
         assert!((lift(r) / lift(f) - 1.0).abs() < 1e-12);
         assert!((reduced.end_time_s - 7.8).abs() < 1e-12);
         assert!((reduced.vtk_every_s.unwrap() - 0.1).abs() < 1e-12);

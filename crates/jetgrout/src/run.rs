@@ -2,7 +2,7 @@
 //! `vtk/` (VTU frames + `particles.pvd`), `frames/` (CSV frames + `times.csv`), `final.csv`
 //! and `summary.json`.
 
-use crate::case::{Case, RegionKind, RegionShape};
+use crate::model::{Case, RegionKind, RegionShape};
 use crate::pictures;
 use crate::soilcrete::{self, Column, Estimate, Tracker};
 use mps::bodies::{Body, Nozzle, Outlet};
@@ -355,7 +355,7 @@ pub struct Summary {
     /// The analytical estimate of the column beside it (of the real jet, in a reduced case).
     pub estimate: Option<Estimate>,
     /// The reduced model the case ran in (`[reduction]`), if any.
-    pub reduction: Option<crate::reduction::Reduction>,
+    pub reduction: Option<crate::model::Reduction>,
     /// The pictures written.
     pub pictures: Vec<String>,
 }

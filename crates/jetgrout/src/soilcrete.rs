@@ -17,39 +17,12 @@
 //! its height the vertical extent of the slices whose diameter exceeds the rod's by two
 //! spacings, its volume the soilcrete particles' volume.
 
-use crate::case::Case;
+use crate::model::{Case, ColumnSpec, Plane};
 use crate::spray::Spray;
 use mps::{Kind, Rheology, Simulation, Vect};
 use serde::Serialize;
 use std::collections::HashMap;
 use std::f64::consts::PI;
-
-/// How a run's column is measured: in 2D the plane of the model matters.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Plane {
-    /// 3D: slices normal to the vertical axis.
-    Solid,
-    /// 2D top view (a horizontal slab): one slice round the rod axis.
-    Horizontal,
-    /// 2D side view through the rod axis: one slice per particle row.
-    Vertical,
-}
-
-/// The `[column]` section of a case, in SI and material indices.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ColumnSpec {
-    /// The ground material.
-    pub ground: usize,
-    /// The grout materials (those the stages spray into the ground as cement slurry).
-    pub grout: Vec<usize>,
-    /// The rod, whose centre gives the column axis.
-    pub body: usize,
-    pub plane: Plane,
-    /// The ground surface height (m); above it is discharged mud. Infinite in a slab.
-    pub surface_m: f64,
-    pub rod_radius_m: f64,
-    pub mixing_distance_m: f64,
-}
 
 /// One horizontal slice of the column.
 #[derive(Clone, Debug, Serialize, PartialEq)]
@@ -324,7 +297,7 @@ impl Tracker {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::case::Case;
+    use crate::model::Case;
     use crate::run::build;
 
     /// A 2D slab: ground with a disc of slurry of radius 0.1 m round a rod at the origin.
@@ -427,7 +400,7 @@ surface = 0.3
     fn the_estimate_uses_the_grout_jet() {
         let mut case = slab("horizontal");
         assert_eq!(estimate(&case), None, "no nozzle, no estimate");
-        case.nozzles.push(crate::case::NozzleSpec {
+        case.nozzles.push(crate::model::NozzleSpec {
             material: case.column.as_ref().unwrap().grout[0],
             position_m: vec![0.03, 0.0],
             direction: vec![1.0, 0.0],

@@ -61,7 +61,7 @@ fn check<const D: usize>(name: &str, settle_s: f64) {
         .fold(f64::MIN, f64::max);
     let (rows, worst) = layer_profile(p, &fluid, top, l0, |h| 1000.0 * 9.81 * h);
     let tank = &c.regions[0].shape;
-    let jetgrout::case::RegionShape::Tank {
+    let jetgrout::model::RegionShape::Tank {
         inner_min,
         inner_max,
         ..

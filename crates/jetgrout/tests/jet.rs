@@ -348,7 +348,7 @@ fn rotating_jet_cut_radius_matches_the_estimate() {
 fn reduced_jet_cuts_as_deep_as_the_real_one() {
     let run_with = |jet_factor: f64| {
         let mut c = case("jet-cutting-2d");
-        jetgrout::reduction::Reduction {
+        jetgrout::model::Reduction {
             jet_factor,
             time_factor: 1.0,
         }

@@ -11,7 +11,7 @@
 mod common;
 
 use common::{save, save_csv};
-use jetgrout::case::Case;
+use jetgrout::model::Case;
 use jetgrout::plots::{Plot, Series, Style};
 use jetgrout::run::build;
 use mps::{Kind, Simulation};

@@ -2,8 +2,8 @@
 
 #![allow(dead_code)] // each test file uses a subset
 
-use jetgrout::case::Case;
 use jetgrout::cases;
+use jetgrout::model::Case;
 use jetgrout::plots::{Plot, Series, Style, write_png};
 use mps::Simulation;
 use std::path::PathBuf;
