@@ -1,7 +1,8 @@
-//! jetgrout — the domain crate: case files with units, the embedded cases, runs with their
-//! outputs, and plots. The MPS engine itself lives in the `mps` crate.
+//! jetgrout — the domain crate: the case model (`model`) and its reader from case files with
+//! units (`case_file`), the embedded cases, runs with their outputs, and plots. The MPS engine
+//! itself lives in the `mps` crate.
 
-pub mod case;
+pub mod case_file;
 pub mod cases;
 pub mod fit;
 pub mod guideline;
