@@ -22,6 +22,13 @@ pub struct UctArgs {
     /// Particle spacing, e.g. "5 mm".
     #[arg(long, default_value = "5 mm")]
     spacing: String,
+    /// Largest strain of one time step, e.g. "0.05 %".
+    #[arg(long, default_value = "0.05 %")]
+    strain_per_step: String,
+    /// Strain over which the platen comes up to speed from rest, e.g. "0.1 %" ("0": full
+    /// speed from the first step).
+    #[arg(long, default_value = "0.1 %")]
+    ramp_strain: String,
     /// Specimen diameter (width in 2D).
     #[arg(long, default_value = "50 mm")]
     diameter: String,
@@ -79,6 +86,12 @@ impl UctArgs {
             spacing_m: quantity("spacing", &self.spacing, Dimension::Length)?,
             strain_rate_per_s: quantity("strain-rate", &self.strain_rate, Dimension::Rate)?,
             density_kg_per_m3: quantity("density", &self.density, Dimension::Density)?,
+            strain_per_step: quantity(
+                "strain-per-step",
+                &self.strain_per_step,
+                Dimension::Dimensionless,
+            )?,
+            ramp_strain: quantity("ramp-strain", &self.ramp_strain, Dimension::Dimensionless)?,
             invariant,
             viscous_form,
             ..UctSettings::default()

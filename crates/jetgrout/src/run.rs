@@ -488,32 +488,36 @@ fn run_dim<const D: usize>(
     let started = Instant::now();
     let eps = 1e-12 * case.end_time_s;
     let mut failure = None;
+    // The frames are written at the first step at or after each output time, so that the
+    // output schedule never shortens a step (Simulation::step_towards): the run is the same
+    // with any frames or none.
+    let due = |t: f64, next: &mut f64, every: f64| {
+        let due = t + eps >= *next;
+        while t + eps >= *next {
+            *next += every;
+        }
+        due
+    };
     loop {
         let t = sim.time_s();
-        if t + eps >= next_vtk {
+        if due(t, &mut next_vtk, vtk_every) {
             out.vtk(&sim, tracker.as_ref())?;
-            next_vtk += vtk_every;
         }
         if let Some(every) = csv_every
-            && t + eps >= next_csv
+            && due(t, &mut next_csv, every)
         {
             out.csv(&sim)?;
-            next_csv += every;
         }
         if t + eps >= case.end_time_s {
             break;
-        }
-        let mut target = next_vtk.min(case.end_time_s);
-        if csv_every.is_some() {
-            target = target.min(next_csv);
         }
         // Nozzles switch on and off at step boundaries; the schedule's stages end on them.
         for (n, spec) in sim.nozzles.iter_mut().zip(&case.nozzles) {
             n.active = t >= spec.start_s && t < spec.end_s;
         }
-        target = target.min(apply_stage(case, &mut sim, t));
+        let target = case.end_time_s.min(apply_stage(case, &mut sim, t));
         let n = sim.particles.len() as f64;
-        match sim.step(target - t) {
+        match sim.step_towards(target) {
             Ok(r) => {
                 particle_steps += n;
                 cg_total += r.pressure.iterations as u64;

@@ -8,9 +8,11 @@
 //! free-surface particles have p = 0, which puts the traction-free surface at their centres
 //! (as the hydrostatic tank's pressure is ρg times the depth below its surface particles), so
 //! the specimen is built with its outermost particle centres on the nominal diameter.
-//! qu is the peak stress after the first 0.5 % of strain (the start-up), or the stress at 15 %
-//! strain if there is none; the test stops as JIS A 1216 says: at 15 % strain, 2 % of strain
-//! past the peak, or when the load has fallen to 2/3 of the peak.
+//! The top platen comes up to speed as a test machine's does: from rest, at a constant
+//! acceleration, over the first `ramp_strain` of strain; the curve includes that start-up.
+//! qu is the largest stress of the curve, at the strain where it lies; the test stops as
+//! JIS A 1216 says: at 15 % strain, 2 % of strain past the peak, or when the load has fallen
+//! to 2/3 of the peak.
 //!
 //! Why the strain rate matters (see docs/verification-uct.md): below its critical shear rate
 //! the ground is a Newtonian fluid of viscosity ηp/ε, so a homogeneous compression at axial
@@ -45,6 +47,9 @@ pub struct UctSettings {
     pub strain_rate_per_s: f64,
     /// Largest strain increment of one time step.
     pub strain_per_step: f64,
+    /// The platen accelerates uniformly from rest to its test speed while the specimen
+    /// takes this much strain (0: full speed from the first step).
+    pub ramp_strain: f64,
     /// The test stops at this strain if it has not stopped before (JIS: 15 %).
     pub max_strain: f64,
     pub density_kg_per_m3: f64,
@@ -65,6 +70,7 @@ impl Default for UctSettings {
             spacing_m: 0.005,
             strain_rate_per_s: DEFAULT_STRAIN_RATE_PER_S,
             strain_per_step: 5e-4,
+            ramp_strain: DEFAULT_RAMP_STRAIN,
             max_strain: 0.15,
             density_kg_per_m3: 1600.0,
             invariant: ShearRateInvariant::Tresca,
@@ -99,7 +105,7 @@ pub struct CurvePoint {
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct UctResult {
     pub curve: Vec<CurvePoint>,
-    /// qu: the peak stress, or the stress at 15 % strain without a peak (Pa).
+    /// qu: the largest stress of the curve (Pa).
     pub peak_stress_pa: f64,
     pub strain_at_peak: f64,
     pub stop: StopReason,
@@ -155,6 +161,12 @@ impl UctSettings {
                 return bad(what, v);
             }
         }
+        if !(self.ramp_strain.is_finite() && (0.0..self.max_strain).contains(&self.ramp_strain)) {
+            return Err(UctError::Setup(format!(
+                "ramp strain {} must be at least 0 and below the largest strain {}",
+                self.ramp_strain, self.max_strain
+            )));
+        }
         if self.dimension != 2 && self.dimension != 3 {
             return Err(UctError::Setup(format!(
                 "dimension must be 2 or 3, got {}",
@@ -189,10 +201,8 @@ impl UctSettings {
     }
 }
 
-/// The start-up of the first steps (the platen starts at full speed on a specimen at rest,
-/// and the pressure builds over a few steps) is not part of the curve's peak or of the stop
-/// rules: without this a 3D test at 2 %/min stopped on its start-up spike at 0.1 % strain.
-const SEATING_STRAIN: f64 = 0.005;
+/// The default start-up of the platen: up to speed after 0.1 % of strain.
+pub const DEFAULT_RAMP_STRAIN: f64 = 0.001;
 
 /// The body index of each platen.
 const BOTTOM: u16 = 0;
@@ -305,7 +315,15 @@ fn run_in<const D: usize>(
 ) -> Result<UctResult, UctError> {
     let (mut sim, area0) = build::<D>(soil, s)?;
     let speed = s.strain_rate_per_s * s.height_m;
-    sim.bodies[TOP as usize].velocity_m_per_s[D - 1] = -speed;
+    // Constant acceleration over the ramp: ε_r = v t_r / (2 H).
+    let ramp_s = 2.0 * s.ramp_strain / s.strain_rate_per_s;
+    let speed_at = |t: f64| {
+        if t < ramp_s {
+            speed * t / ramp_s
+        } else {
+            speed
+        }
+    };
     let mut curve = vec![CurvePoint {
         strain: 0.0,
         stress_pa: 0.0,
@@ -315,15 +333,18 @@ fn run_in<const D: usize>(
     let (mut visc_sum, mut visc_max, mut ppe_sum) = (0usize, 0usize, 0usize);
     let dt = s.strain_per_step / s.strain_rate_per_s;
     let stop = loop {
+        let strain_now = (s.height_m - sim.bodies[TOP as usize].centre_m[D - 1]) / s.height_m;
+        // The mean speed over the step, so that the platen's travel follows the ramp exactly.
+        sim.bodies[TOP as usize].velocity_m_per_s[D - 1] = -speed_at(sim.time_s() + 0.5 * dt);
         let report = sim.step(dt).map_err(|source| UctError::BlewUp {
-            strain_percent: 100.0 * speed * sim.time_s() / s.height_m,
+            strain_percent: 100.0 * strain_now,
             source,
         })?;
         let v = report.viscosity.map_or(0, |v| v.iterations);
         visc_sum += v;
         visc_max = visc_max.max(v);
         ppe_sum += report.pressure.iterations;
-        let strain = speed * sim.time_s() / s.height_m;
+        let strain = (s.height_m - sim.bodies[TOP as usize].centre_m[D - 1]) / s.height_m;
         let area = area0 / (1.0 - strain);
         let axial = |b: u16| sim.bodies[b as usize].force_n()[D - 1];
         let stress = axial(TOP) / area;
@@ -334,9 +355,6 @@ fn run_in<const D: usize>(
             bottom_stress_pa: bottom,
         });
         progress(strain, stress);
-        if strain < SEATING_STRAIN {
-            continue;
-        }
         if stress > peak {
             peak = stress;
             at_peak = strain;
@@ -351,7 +369,6 @@ fn run_in<const D: usize>(
             break StopReason::MaxStrain;
         }
     };
-    // Without a peak the curve rises to the largest strain, whose stress is then qu.
     let steps = sim.steps();
     Ok(UctResult {
         curve,

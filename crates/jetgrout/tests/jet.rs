@@ -209,7 +209,7 @@ fn process_schedule_moves_the_rod_and_switches_the_spray() {
         while sim.time_s() < until - 1e-12 {
             let t = sim.time_s();
             let stage_end = apply_stage(&c, sim, t);
-            sim.step(stage_end.min(until) - t).unwrap();
+            sim.step_towards(stage_end.min(until)).unwrap();
         }
     };
     // Mean horizontal speed of `material` within 0.5 m of the rod.

@@ -366,7 +366,23 @@ impl<const D: usize> Simulation<D> {
             .ensure(&self.config.domain, &p.position, &p.kind) as u32
     }
 
-    /// Advances one step, of at most `max_dt_s` (to land on output times).
+    /// Advances one step towards the time `target_s` (the end of the run, or of a stage),
+    /// landing on it without a step much shorter than the others: when the remainder is
+    /// under two natural steps it is split in halves. A step cut short by a factor k gives
+    /// the PPE's density-error term a velocity kick k times its usual size (it scales as
+    /// γ·err·l0/Δt), which is why output times are never landed on (docs/validation.md).
+    pub fn step_towards(&mut self, target_s: f64) -> Result<StepReport, StepError> {
+        let natural = self.next_time_step();
+        let remaining = target_s - self.time_s;
+        let dt = if remaining > natural && remaining < 2.0 * natural {
+            0.5 * remaining
+        } else {
+            remaining.min(natural)
+        };
+        self.step(dt)
+    }
+
+    /// Advances one step, of at most `max_dt_s`.
     pub fn step(&mut self, max_dt_s: f64) -> Result<StepReport, StepError> {
         let dt = self.next_time_step().min(max_dt_s);
         if dt < self.config.min_time_step_s {

@@ -19,8 +19,7 @@ pub fn run_to<const D: usize>(
     mut each: impl FnMut(&Simulation<D>),
 ) {
     while sim.time_s() < t_end - 1e-12 {
-        let remaining = t_end - sim.time_s();
-        sim.step(remaining).unwrap_or_else(|e| panic!("{e}"));
+        sim.step_towards(t_end).unwrap_or_else(|e| panic!("{e}"));
         each(sim);
     }
 }
