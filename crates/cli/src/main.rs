@@ -392,6 +392,13 @@ fn run_case(case: &Case, args: &RunArgs) -> Result<(), String> {
     for w in &case.warnings {
         eprintln!("warning: {w}");
     }
+    if !case.numerics_overrides.is_empty() {
+        eprintln!(
+            "numerics: the {} scheme, with [numerics] overriding {}",
+            case.scheme.name(),
+            case.numerics_overrides.join(", ")
+        );
+    }
     if let Some(r) = &case.reduction {
         eprintln!(
             "reduced model: jets {} times wider and slower (same momentum flux), time {} times shorter (same paths)",

@@ -2,14 +2,14 @@
 //! `vtk/` (VTU frames + `particles.pvd`), `frames/` (CSV frames + `times.csv`), `final.csv`
 //! and `summary.json`.
 
-use crate::model::{Case, RegionKind, RegionShape};
+use crate::model::{Case, RegionKind, RegionShape, Scheme};
 use crate::pictures;
 use crate::soilcrete::{self, Column, Estimate, Tracker};
 use mps::bodies::{Body, Nozzle, Outlet};
 use mps::geometry::{self, GeometryError, Region, Role, Shape};
 use mps::io::{Field, Frame, csv, vtu};
 use mps::terms::collision::Collision;
-use mps::terms::pressure::{PressureGradient, WallPressure};
+use mps::terms::pressure::{PpeSource, PressureGradient, WallPressure};
 use mps::terms::repulsion::PairRepulsion;
 use mps::terms::shifting::Shifting;
 use mps::terms::viscosity::ViscousForm;
@@ -116,7 +116,15 @@ pub fn build<const D: usize>(case: &Case) -> Result<Simulation<D>, RunError> {
     config.max_time_step_s = case.max_time_step_s;
     config.min_time_step_s = case.min_time_step_s;
     config.first_time_step_s = case.first_time_step_s;
-    config.pressure.source_blend = n.source_blend;
+    config.pressure.source = if n.number_density_source {
+        PpeSource::NumberDensity {
+            relaxation: n.density_relaxation,
+        }
+    } else {
+        PpeSource::Mixed {
+            blend: n.source_blend,
+        }
+    };
     config.pressure.max_density_error = n.max_density_error;
     config.pressure.compressibility_per_pa = n.compressibility_per_pa;
     config.pressure.solver.relative_tolerance = n.ppe_tolerance;
@@ -318,6 +326,9 @@ pub struct Progress {
 pub struct Summary {
     pub case: String,
     pub dimension: usize,
+    /// The named numerics scheme, and the `[numerics]` keys the case overrode.
+    pub scheme: Scheme,
+    pub numerics_overrides: Vec<String>,
     pub status: String,
     pub error: Option<String>,
     pub particles: usize,
@@ -574,6 +585,8 @@ fn run_dim<const D: usize>(
     let summary = Summary {
         case: case.name.clone(),
         dimension: D,
+        scheme: case.scheme,
+        numerics_overrides: case.numerics_overrides.clone(),
         status: if failure.is_some() {
             "blew up".into()
         } else {

@@ -12,7 +12,7 @@ mod common;
 
 use common::{case, run_to, save, save_csv};
 use jetgrout::plots::{Plot, Series, Style};
-use jetgrout::run::build;
+use jetgrout::run::{RunOptions, build, run};
 use mps::{Kind, Simulation};
 
 /// (T, Z) of Martin & Moyce (1952), n² = 2, a = 1.125 in.
@@ -61,6 +61,11 @@ const KO_EXPERIMENT: &[(f64, f64)] = &[
 const A: f64 = 0.25;
 /// The largest distance to Koshizuka & Oka's MPS front for Z ≤ 3.
 const BAR_KO: f64 = 0.10;
+/// The mean distance to Martin & Moyce for Z ≤ 3 (MPS-Basic on this geometry: 12.3 % at
+/// 10 mm, 13.2 % at 5 mm, 14.3 % at 2.5 mm).
+const BAR_MM_MEAN: f64 = 0.15;
+/// The fronts at t = 0.2 s of two spacings agree within this.
+const BAR_SPACING: f64 = 0.03;
 
 fn front<const D: usize>(sim: &Simulation<D>) -> f64 {
     let p = &sim.particles;
@@ -71,8 +76,10 @@ fn front<const D: usize>(sim: &Simulation<D>) -> f64 {
     (x + 0.5 * sim.config.kernel.spacing_m) / A
 }
 
-/// Front history (T, Z) of the 2D dam break at spacing `l0` up to T = 3.2.
-fn history(l0: f64) -> Vec<(f64, f64)> {
+/// The 2D dam break at spacing `l0` up to T = `t_end`: the front history (T, Z) and the
+/// largest fluid speed (m/s) of the steps up to T = 2.6, before the front (Z ≈ 3) nears
+/// the far wall, whose impact throws up a jet.
+fn history(l0: f64, t_end: f64) -> (Vec<(f64, f64)>, f64) {
     let mut c = case("dam-break");
     c.spacing_m = l0;
     // Tank walls are four spacings thick: the domain ends at their outer faces.
@@ -81,11 +88,45 @@ fn history(l0: f64) -> Vec<(f64, f64)> {
     let mut sim = build::<2>(&c).unwrap();
     let scale = (2.0 * 9.81 / A).sqrt();
     let mut out = vec![(0.0, front(&sim))];
-    run_to(&mut sim, 3.2 / scale, |s| {
-        out.push((s.time_s() * scale, front(s)))
+    let mut fastest: f64 = 0.0;
+    run_to(&mut sim, t_end / scale, |s| {
+        out.push((s.time_s() * scale, front(s)));
+        if s.time_s() * scale <= 2.6 {
+            fastest = fastest.max(max_speed(s));
+        }
     });
     assert_eq!(sim.removed(), 0);
-    out
+    (out, fastest)
+}
+
+fn max_speed<const D: usize>(sim: &Simulation<D>) -> f64 {
+    let p = &sim.particles;
+    (0..p.len())
+        .filter(|&i| p.kind[i] == Kind::Fluid)
+        .map(|i| p.velocity[i].norm())
+        .fold(0.0, f64::max)
+}
+
+/// The frictionless shallow-water front speed 2√(gH) for the column's height H = 2a.
+fn shallow_water_front_speed() -> f64 {
+    2.0 * (9.81 * 2.0 * A).sqrt()
+}
+
+/// The front (m) at t = 0.2 s, the time the spacing study compares.
+fn front_at_0_2_s(h: &[(f64, f64)]) -> f64 {
+    A * z_at(h, 0.2 * (2.0 * 9.81 / A).sqrt())
+}
+
+/// Mean relative distance |Z_sim − Z_ref|/Z_ref over both of Martin & Moyce's series, for
+/// Z_ref ≤ 3.
+fn mean_distance_martin_moyce(h: &[(f64, f64)]) -> f64 {
+    let d: Vec<f64> = MM_SMALL
+        .iter()
+        .chain(MM_LARGE)
+        .filter(|p| p.1 <= 3.0)
+        .map(|&(t, z)| (z_at(h, t) - z).abs() / z)
+        .collect();
+    d.iter().sum::<f64>() / d.len() as f64
 }
 
 fn z_at(h: &[(f64, f64)], t: f64) -> f64 {
@@ -116,8 +157,8 @@ fn distances(h: &[(f64, f64)]) -> (f64, f64, f64) {
 /// the sample case peers use; writes the figure and data of docs/validation.md.
 #[test]
 fn dam_break_2d_front_follows_koshizuka_and_oka_mps() {
-    let fine = history(0.01);
-    let coarse = history(0.025);
+    let (fine, fine_speed) = history(0.01, 3.2);
+    let (coarse, _) = history(0.025, 3.2);
     for (l0, h) in [(10, &fine), (25, &coarse)] {
         let (mm, ko, ko_exp) = distances(h);
         println!(
@@ -140,7 +181,7 @@ fn dam_break_2d_front_follows_koshizuka_and_oka_mps() {
             series: vec![
                 Series {
                     label: "jetgrout, l0 = 10 mm".into(),
-                    points: fine,
+                    points: fine.clone(),
                     style: Style::Line,
                 },
                 Series {
@@ -174,6 +215,10 @@ fn dam_break_2d_front_follows_koshizuka_and_oka_mps() {
         },
         "dam-break-front.png",
     );
+    println!(
+        "l0 = 10 mm: mean distance to Martin & Moyce {:.1} %, fastest particle {fine_speed:.2} m/s",
+        100.0 * mean_distance_martin_moyce(&fine)
+    );
     assert!(
         d_fine < BAR_KO && d_coarse < BAR_KO,
         "front off Koshizuka & Oka's MPS by {:.1}% (10 mm), {:.1}% (25 mm)",
@@ -182,11 +227,77 @@ fn dam_break_2d_front_follows_koshizuka_and_oka_mps() {
     );
 }
 
+/// The front at t = 0.2 s at 10 and 5 mm agrees within [`BAR_SPACING`], and no particle
+/// outruns 2√(gH).
 #[test]
-#[ignore = "fails: the front leads Martin & Moyce by up to 20.1% (10 mm spacing), as Koshizuka & Oka's MPS does; see docs/validation.md"]
+fn dam_break_2d_front_converges_with_spacing() {
+    let (h10, _) = history(0.01, 1.8);
+    let (h5, speed) = history(0.005, 2.6);
+    let (f10, f5) = (front_at_0_2_s(&h10), front_at_0_2_s(&h5));
+    println!(
+        "front at 0.2 s: {f10:.4} m (10 mm), {f5:.4} m (5 mm); 5 mm: mean distance to Martin & Moyce {:.1} %, fastest particle {speed:.2} m/s",
+        100.0 * mean_distance_martin_moyce(&h5)
+    );
+    assert!(
+        (f5 / f10 - 1.0).abs() <= BAR_SPACING,
+        "{f10} m against {f5} m"
+    );
+    assert!(speed < shallow_water_front_speed(), "{speed} m/s");
+}
+
+#[test]
+#[ignore = "fails: the mean distance to Martin & Moyce is 15.5 % (10 mm) and 15.9 % (5 mm); see docs/validation.md"]
 fn dam_break_2d_front_follows_martin_and_moyce() {
-    let d = distances(&history(0.01)).0;
-    assert!(d < 0.10, "front off Martin & Moyce by {:.1}%", 100.0 * d);
+    for l0 in [0.01, 0.005] {
+        let mm = mean_distance_martin_moyce(&history(l0, 2.6).0);
+        assert!(
+            mm <= BAR_MM_MEAN,
+            "l0 = {l0} m: mean distance to Martin & Moyce {:.1} %",
+            100.0 * mm
+        );
+    }
+}
+
+/// The same at 2.5 mm (about 15 minutes on 2 cores; docs/validation.md gives its numbers).
+#[test]
+#[ignore = "slow: 2.5 mm, 20,000 particles; run with --ignored"]
+fn dam_break_2d_front_at_2_5_mm() {
+    let (h10, _) = history(0.01, 1.8);
+    let (h, speed) = history(0.0025, 2.6);
+    let (f10, f) = (front_at_0_2_s(&h10), front_at_0_2_s(&h));
+    println!(
+        "front at 0.2 s: {f:.4} m (2.5 mm) against {f10:.4} m (10 mm); mean distance to Martin & Moyce {:.1} %, fastest {speed:.2} m/s",
+        100.0 * mean_distance_martin_moyce(&h)
+    );
+    assert!(
+        (f / f10 - 1.0).abs() <= BAR_SPACING,
+        "{f10} m against {f} m"
+    );
+    assert!(speed < shallow_water_front_speed(), "{speed} m/s");
+}
+
+/// Frames every 0.01 s, every 0.02 s or none leave the run itself unchanged, to the bit.
+#[test]
+fn dam_break_output_schedule_leaves_the_run_unchanged() {
+    let mut c = case("dam-break");
+    c.end_time_s = 0.1;
+    let dir = std::env::temp_dir().join(format!("jetgrout-db-frames-{}", std::process::id()));
+    let finals: Vec<Vec<u8>> = [Some(0.01), Some(0.02), None]
+        .into_iter()
+        .enumerate()
+        .map(|(k, every)| {
+            let out_dir = dir.join(k.to_string());
+            let opts = RunOptions {
+                out_dir: out_dir.clone(),
+                csv_every_s: every,
+            };
+            let summary = run(&c, &opts, &mut |_| {}).unwrap();
+            assert_eq!(summary.status, "completed");
+            std::fs::read(out_dir.join("final.csv")).unwrap()
+        })
+        .collect();
+    std::fs::remove_dir_all(&dir).ok();
+    assert!(finals[0] == finals[1] && finals[1] == finals[2]);
 }
 
 #[test]

@@ -73,6 +73,8 @@ fn newtonian_block_carries_the_analytical_stress_cylinder() {
 
 /// The paper's five soils (kPa values of its Table 4).
 const FIVE_SOILS_PA: [f64; 5] = [25.8e3, 39.5e3, 61.55e3, 100e3, 366.19e3];
+/// The fitted yield value against the guideline's qu/2 (measured: see docs/verification-uct.md).
+const BAR_FITTED_YIELD_VALUE: f64 = 0.10;
 
 /// One soil's test with the guideline's parameters: target qu, peak stress, strain at peak,
 /// and the curve as (strain, stress) pairs.
@@ -223,6 +225,7 @@ fn guideline_within_ten_percent_and_fit_within_one_percent() {
     let s = UctSettings::default();
     let mut rows = Vec::new();
     let mut guideline_runs = Vec::new();
+    let mut worst_tau: f64 = 0.0;
     for (k, qu) in FIVE_SOILS_PA.into_iter().enumerate() {
         let r = fit::fit(
             qu,
@@ -257,7 +260,19 @@ fn guideline_within_ten_percent_and_fit_within_one_percent() {
         if k == 0 {
             let again = uct::run(&r.fitted.rheology(), &s, |_, _| {}).unwrap();
             assert_eq!(again.peak_stress_pa, r.simulated_qu_pa);
+            // qu is the largest stress of the curve the test writes, at its strain.
+            let top = again
+                .curve
+                .iter()
+                .max_by(|a, b| a.stress_pa.total_cmp(&b.stress_pa))
+                .unwrap();
+            assert_eq!(
+                (top.stress_pa, top.strain),
+                (again.peak_stress_pa, again.strain_at_peak)
+            );
         }
+        let tau_ratio = r.fitted.yield_value_pa / (qu / 2.0);
+        worst_tau = worst_tau.max((tau_ratio - 1.0).abs());
         rows.push(vec![
             qu / 1e3,
             r.fitted.yield_value_pa,
@@ -270,6 +285,15 @@ fn guideline_within_ten_percent_and_fit_within_one_percent() {
         "uct-fit-five-soils-3d.csv",
         "target_qu_kpa,fitted_yield_value_pa,fitted_plastic_viscosity_pa_s,simulated_qu_kpa,simulations",
         &rows,
+    );
+    println!(
+        "fitted τy within {:.2} % of the guideline's qu/2",
+        100.0 * worst_tau
+    );
+    assert!(
+        worst_tau <= BAR_FITTED_YIELD_VALUE,
+        "fitted τy off qu/2 by {:.2} %",
+        100.0 * worst_tau
     );
     let worst = report_five_soils(3, &guideline_runs);
     assert!(

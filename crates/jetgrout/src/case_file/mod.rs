@@ -74,7 +74,6 @@ impl Case {
             first_time_step_s,
             courant,
         } = settings::read_time(&c, &raw.time)?;
-        let numerics = settings::read_numerics(&c, &raw.numerics)?;
         let (vtk_every_s, csv_every_s) = settings::read_output(&c, &raw.output)?;
 
         let mut materials = material::read_materials(&c, &raw.materials)?;
@@ -113,6 +112,9 @@ impl Case {
         };
         process::check_motion(&c, &raw.stages, &stages)?;
         check_fluids(&c, &raw, &regions, &nozzles, &materials)?;
+        // The scheme follows from the materials, so the numerics are read once they are.
+        let scheme = settings::read_scheme(&c, &raw.numerics, &materials)?;
+        let numerics = settings::read_numerics(&c, &raw.numerics, scheme)?;
         let mut case = Case {
             name: raw.name.unwrap_or_else(|| source_name.to_string()),
             description: raw.description.unwrap_or_default(),
@@ -127,6 +129,8 @@ impl Case {
             min_time_step_s,
             first_time_step_s,
             courant,
+            scheme,
+            numerics_overrides: settings::numerics_overrides(text),
             numerics,
             vtk_every_s,
             csv_every_s,

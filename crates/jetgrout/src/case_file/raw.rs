@@ -76,9 +76,12 @@ pub(super) struct RawTime {
 #[derive(Deserialize, Debug, Default)]
 #[serde(deny_unknown_fields)]
 pub(super) struct RawNumerics {
+    pub(super) scheme: Option<Spanned<String>>,
     pub(super) re_number_density: Option<Q>,
     pub(super) re_laplacian: Option<Q>,
+    pub(super) ppe_source: Option<Spanned<String>>,
     pub(super) source_blend: Option<Q>,
+    pub(super) density_relaxation: Option<Q>,
     pub(super) max_density_error: Option<Q>,
     pub(super) compressibility: Option<Q>,
     pub(super) ppe_tolerance: Option<Q>,

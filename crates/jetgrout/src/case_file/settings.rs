@@ -4,7 +4,7 @@
 use super::CaseError;
 use super::checker::Checker;
 use super::raw::{RawCase, RawNumerics, RawOutput, RawTime};
-use crate::model::Numerics;
+use crate::model::{MaterialSpec, Numerics, Scheme};
 use crate::units::Dimension;
 
 /// The top-level keys and `[domain]`, in SI.
@@ -127,10 +127,48 @@ pub(super) fn read_time(c: &Checker, t: &RawTime) -> Result<Steps, CaseError> {
     })
 }
 
-/// Reads `[numerics]`, each key checked against its range, defaults from
-/// [`Numerics::default`].
-pub(super) fn read_numerics(c: &Checker, n: &RawNumerics) -> Result<Numerics, CaseError> {
-    let d = Numerics::default();
+/// The scheme `[numerics] scheme` names, or the one the materials call for.
+pub(super) fn read_scheme(
+    c: &Checker,
+    n: &RawNumerics,
+    materials: &[MaterialSpec],
+) -> Result<Scheme, CaseError> {
+    let Some(name) = &n.scheme else {
+        return Ok(Scheme::for_materials(materials));
+    };
+    Scheme::from_name(name.get_ref()).map_or_else(
+        || {
+            c.err(
+                "numerics.scheme",
+                name.span(),
+                format!(
+                    "\"{}\" is not a scheme (use one of: {})",
+                    name.get_ref(),
+                    Scheme::NAMES.join(", ")
+                ),
+            )
+        },
+        Ok,
+    )
+}
+
+/// The `[numerics]` keys a case sets beside `scheme`, in the file's order.
+pub(super) fn numerics_overrides(source: &str) -> Vec<String> {
+    let table: toml::Table = toml::from_str(source).unwrap_or_default();
+    table
+        .get("numerics")
+        .and_then(|n| n.as_table())
+        .map(|t| t.keys().filter(|k| *k != "scheme").cloned().collect())
+        .unwrap_or_default()
+}
+
+/// Reads `[numerics]`, each key checked against its range, defaults from `scheme`.
+pub(super) fn read_numerics(
+    c: &Checker,
+    n: &RawNumerics,
+    scheme: Scheme,
+) -> Result<Numerics, CaseError> {
+    let d = scheme.numerics();
     let re_number_density = c.opt(
         "numerics.re_number_density",
         &n.re_number_density,
@@ -149,12 +187,27 @@ pub(super) fn read_numerics(c: &Checker, n: &RawNumerics) -> Result<Numerics, Ca
             1.5,
             6.0,
         )?,
+        number_density_source: c.either(
+            "numerics.ppe_source",
+            &n.ppe_source,
+            ("mixed", "number-density"),
+            d.number_density_source,
+            "a PPE source",
+        )?,
         source_blend: c.opt(
             "numerics.source_blend",
             &n.source_blend,
             Dimension::Dimensionless,
             d.source_blend,
             0.0,
+            1.0,
+        )?,
+        density_relaxation: c.opt(
+            "numerics.density_relaxation",
+            &n.density_relaxation,
+            Dimension::Dimensionless,
+            d.density_relaxation,
+            1e-3,
             1.0,
         )?,
         max_density_error: c.opt(

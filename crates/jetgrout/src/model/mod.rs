@@ -4,10 +4,12 @@
 mod column;
 mod process;
 mod region;
+mod scheme;
 
 pub use column::{ColumnSpec, Plane};
 pub use process::{BodySpec, NozzleSpec, SpraySpec, StageSpec};
 pub use region::{Region, RegionKind, RegionShape};
+pub use scheme::Scheme;
 
 use mps::Rheology;
 
@@ -24,7 +26,12 @@ pub struct MaterialSpec {
 pub struct Numerics {
     pub re_number_density: f64,
     pub re_laplacian: f64,
+    /// `true`: the PPE source is the number-density error alone, relaxed by
+    /// `density_relaxation` (Koshizuka & Oka; MPS-Basic); `false`: the mixed source with
+    /// `source_blend` (Tanaka & Masunaga).
+    pub number_density_source: bool,
     pub source_blend: f64,
+    pub density_relaxation: f64,
     pub max_density_error: f64,
     pub compressibility_per_pa: f64,
     pub ppe_tolerance: f64,
@@ -61,7 +68,9 @@ impl Default for Numerics {
         Self {
             re_number_density: 2.1,
             re_laplacian: 3.1,
+            number_density_source: false,
             source_blend: 0.05,
+            density_relaxation: 0.2,
             max_density_error: 0.2,
             compressibility_per_pa: 0.45e-9,
             ppe_tolerance: 1e-6,
@@ -104,6 +113,9 @@ pub struct Case {
     /// ([`mps::Config::first_time_step_s`]); `None` starts at the full step.
     pub first_time_step_s: Option<f64>,
     pub courant: f64,
+    /// The named scheme the numerics start from, and the `[numerics]` keys that override it.
+    pub scheme: Scheme,
+    pub numerics_overrides: Vec<String>,
     pub numerics: Numerics,
     /// Interval between VTK frames (s).
     pub vtk_every_s: Option<f64>,

@@ -6,6 +6,9 @@
 //! RHS_i = (1 − γ)/Δt ⟨∇·u*⟩_i − γ/Δt² (n*_i − n0)/n0 (the density error limited to
 //! ±`max_density_error`),
 //!
+//! or with the number-density source alone, γ/Δt² (n*_i − n0)/n0 with a relaxation γ
+//! (Koshizuka & Oka 1996; MPS-Basic), [`PpeSource`],
+//!
 //! and the weak-compressibility term α p/Δt² of Ikeda et al. (2001). The pair coefficient
 //! uses the interface density 2/(ρ_i + ρ_j) (Shakibaeinia & Jin 2012), which keeps the matrix
 //! symmetric; free-surface particles are Dirichlet (p = 0, or the Young–Laplace σκ of
@@ -69,13 +72,34 @@ pub enum WallPressure {
     Extrapolated,
 }
 
+/// The source term of the PPE.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum PpeSource {
+    /// Tanaka & Masunaga (2010): (1 − γ)/Δt ⟨∇·u*⟩ and γ/Δt² of the density error, with
+    /// γ = `blend` (0: divergence only; 1: number density only).
+    Mixed { blend: f64 },
+    /// Koshizuka & Oka (1996) with a relaxation coefficient, as MPS-Basic: γ/Δt² of the
+    /// density error alone, γ = `relaxation`.
+    NumberDensity { relaxation: f64 },
+}
+
+impl PpeSource {
+    /// The weights (a, b) of the source a/Δt ⟨∇·u*⟩ + b/Δt² (n* − n0)/n0 (a enters with a
+    /// minus sign).
+    fn weights(self) -> (f64, f64) {
+        match self {
+            PpeSource::Mixed { blend } => (1.0 - blend, blend),
+            PpeSource::NumberDensity { relaxation } => (0.0, relaxation),
+        }
+    }
+}
+
 /// Settings of the pressure solve.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PressureSettings {
     pub gradient: PressureGradient,
     pub wall_pressure: WallPressure,
-    /// γ of the mixed source term (0: divergence only; 1: number density only).
-    pub source_blend: f64,
+    pub source: PpeSource,
     /// α, compressibility (1/Pa): regularises enclosed fluid, adds a small diagonal.
     pub compressibility_per_pa: f64,
     pub solver: SolverSettings,
@@ -96,7 +120,7 @@ impl Default for PressureSettings {
         Self {
             gradient: PressureGradient::MinimumPressure,
             wall_pressure: WallPressure::Solved,
-            source_blend: 0.01,
+            source: PpeSource::Mixed { blend: 0.01 },
             compressibility_per_pa: 0.45e-9,
             solver: SolverSettings {
                 relative_tolerance: 1e-6,
@@ -375,7 +399,7 @@ impl PressureSolver {
     ) {
         let k = ctx.kernel;
         let dt = ctx.dt;
-        let gamma = self.settings.source_blend;
+        let (divergence_weight, density_weight) = self.settings.source.weights();
         let cap = self.settings.max_density_error;
         let shift = self.settings.compressibility_per_pa / (dt * dt);
         let (row_of, unknowns) = (&self.row_of, &self.unknowns);
@@ -415,7 +439,8 @@ impl PressureSolver {
                 .map(|(&i, &div)| {
                     let i = i as usize;
                     let compression = ((p.number_density[i] - k.n0) / k.n0).clamp(-cap, cap);
-                    let source = -(1.0 - gamma) / dt * div + gamma / (dt * dt) * compression;
+                    let source =
+                        -divergence_weight / dt * div + density_weight / (dt * dt) * compression;
                     let Some(surface) = surface else {
                         return source;
                     };
