@@ -80,7 +80,10 @@ mod tests {
             viscosity_pa_s: 1e-3,
         });
         let slurry = material(Rheology::bingham(10.0, 0.28, 1e-4).unwrap());
-        assert_eq!(Scheme::for_materials(&[water.clone()]), Scheme::FreeSurface);
+        assert_eq!(
+            Scheme::for_materials(std::slice::from_ref(&water)),
+            Scheme::FreeSurface
+        );
         assert_eq!(Scheme::for_materials(&[water, slurry]), Scheme::MixedSource);
         for name in Scheme::NAMES {
             assert_eq!(Scheme::from_name(name).unwrap().name(), name);
