@@ -10,7 +10,7 @@
 //! (distance d_i = min_j (|r_ij| − d_j), normal along r_ij of that j): a particle closer than
 //! that is put back on it and loses its approaching normal velocity, with restitution `e`.
 
-use super::Context;
+use super::{Context, Correction};
 use crate::neighbours::CHUNK;
 use crate::particles::{Kind, Particles};
 use crate::vector::Vect;
@@ -127,5 +127,15 @@ impl Collision {
             p.velocity[*i] += dv;
         }
         fixes.len()
+    }
+}
+
+impl<const D: usize> Correction<D> for Collision {
+    fn name(&self) -> &'static str {
+        "collision"
+    }
+
+    fn apply(&self, ctx: &Context<D>, p: &mut Particles<D>, work: &mut Vec<Vect<D>>) -> usize {
+        Collision::apply(self, ctx, p, work)
     }
 }

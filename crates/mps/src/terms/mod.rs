@@ -69,6 +69,17 @@ pub trait ExplicitTerm<const D: usize>: Send + Sync {
     }
 }
 
+/// A correction of the particle state between the parts of the pressure projection
+/// (collision, pair repulsion, shifting): it moves or kicks fluid particles in place, with
+/// `work` as a buffer of its own. The step applies its list of corrections in order, at a
+/// fixed point of the projection (see [`Simulation::step`](crate::Simulation::step)).
+pub trait Correction<const D: usize>: Send + Sync {
+    fn name(&self) -> &'static str;
+    /// Applies the correction; returns how many particles or pairs it acted on, where it
+    /// counts them (the collisions), else 0.
+    fn apply(&self, ctx: &Context<D>, p: &mut Particles<D>, work: &mut Vec<Vect<D>>) -> usize;
+}
+
 /// Fills `loads` with the force of the fluid on each moving body: for every fluid particle
 /// `i`, `pair(i)` gives the force on the body of each neighbour `j` within `re` that belongs
 /// to one, from `(j, r_ij, |r_ij|², w_ij)`.

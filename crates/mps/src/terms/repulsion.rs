@@ -8,7 +8,7 @@
 //! gradient, having no repulsion of its own, lets grow. Walls count as partners of infinite
 //! mass. Each particle gathers its own change from the old state: parallel, deterministic.
 
-use super::Context;
+use super::{Context, Correction};
 use crate::neighbours::CHUNK;
 use crate::particles::{Kind, Particles};
 use crate::vector::Vect;
@@ -58,5 +58,17 @@ impl PairRepulsion {
                 }
             });
         p.kick(dv, ctx.dt);
+    }
+}
+
+impl<const D: usize> Correction<D> for PairRepulsion {
+    fn name(&self) -> &'static str {
+        "pair repulsion"
+    }
+
+    /// Counts nothing: returns 0.
+    fn apply(&self, ctx: &Context<D>, p: &mut Particles<D>, work: &mut Vec<Vect<D>>) -> usize {
+        PairRepulsion::apply(self, ctx, p, work);
+        0
     }
 }

@@ -7,7 +7,7 @@
 //! diffuse. Velocities are not interpolated to the new positions: at A = 0.005 the shift is
 //! a small fraction of l0 per step.
 
-use super::Context;
+use super::{Context, Correction};
 use crate::neighbours::CHUNK;
 use crate::operators::for_each_within;
 use crate::particles::{Kind, Particles};
@@ -72,5 +72,17 @@ impl Shifting {
             .par_iter_mut()
             .zip(dx.par_iter())
             .for_each(|(x, d)| *x += d);
+    }
+}
+
+impl<const D: usize> Correction<D> for Shifting {
+    fn name(&self) -> &'static str {
+        "shifting"
+    }
+
+    /// Counts nothing: returns 0.
+    fn apply(&self, ctx: &Context<D>, p: &mut Particles<D>, work: &mut Vec<Vect<D>>) -> usize {
+        Shifting::apply(self, ctx, p, work);
+        0
     }
 }
