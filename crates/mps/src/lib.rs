@@ -14,8 +14,10 @@
 //! Conventions: SI units throughout; the last axis is vertical (y in 2D, z in 3D).
 
 pub mod bodies;
+pub mod config;
 pub mod domain;
 pub mod geometry;
+pub mod guard;
 pub mod io;
 pub mod kernel;
 pub mod material;
@@ -30,10 +32,12 @@ pub mod terms;
 pub mod vector;
 
 pub use bodies::{Body, NO_BODY};
+pub use config::Config;
 pub use domain::Domain;
+pub use guard::StepError;
 pub use kernel::Kernel;
 pub use material::Material;
 pub use particles::{Kind, Particles};
 pub use rheology::{Rheology, RheologyError, ShearRateInvariant};
-pub use simulation::{Config, Simulation, StepError, StepReport};
+pub use simulation::{Simulation, StepReport};
 pub use vector::Vect;

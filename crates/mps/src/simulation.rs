@@ -1,27 +1,22 @@
-//! The simulation: state, configuration and the semi-implicit time step.
+//! The simulation: state and the semi-implicit time step. The settings are in
+//! [`crate::config`], the blow-up guard in [`crate::guard`].
 
 use crate::bodies::{Body, Loads, NO_BODY, Nozzle, Outlet};
-use crate::domain::Domain;
-use crate::kernel::Kernel;
+use crate::guard;
 use crate::material::Material;
 use crate::neighbours::Neighbours;
 use crate::particles::{Kind, Particles};
-use crate::rheology::ShearRateInvariant;
 use crate::solve::SolveStats;
-use crate::solve::SolverSettings;
-use crate::terms::collision::Collision;
-use crate::terms::free_surface::FreeSurface;
 use crate::terms::gravity::Gravity;
-use crate::terms::pressure::{PressureSettings, PressureSolver};
-use crate::terms::repulsion::PairRepulsion;
-use crate::terms::shifting::Shifting;
+use crate::terms::pressure::PressureSolver;
 use crate::terms::surface_tension::SurfaceTension;
-use crate::terms::viscosity::{
-    ExplicitViscosity, ImplicitViscosity, ViscousForm, body_loads, update_viscosity,
-};
+use crate::terms::viscosity::{ExplicitViscosity, ImplicitViscosity, body_loads, update_viscosity};
 use crate::terms::{Context, ExplicitTerm};
 use crate::vector::Vect;
 use rayon::prelude::*;
+
+pub use crate::config::{Config, ViscosityScheme};
+pub use crate::guard::StepError;
 
 fn context<'a, const D: usize>(
     config: &'a Config<D>,
@@ -41,136 +36,6 @@ fn context<'a, const D: usize>(
 
 /// Growth of the time step per step during the start-up ramp.
 const STARTUP_GROWTH: f64 = 1.05;
-
-/// Numerical and physical settings of a run.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Config<const D: usize> {
-    pub domain: Domain<D>,
-    pub kernel: Kernel,
-    pub gravity_m_per_s2: Vect<D>,
-    /// Courant number C: Δt ≤ C l0 / |u|max.
-    pub courant: f64,
-    pub max_time_step_s: f64,
-    /// A step shorter than this means the run has blown up.
-    pub min_time_step_s: f64,
-    /// Start-up ramp: step n is at most `first · 1.05ⁿ`. Gravity (or any load) switched on
-    /// at t = 0 is an impulse; taken in one long step, the viscous predictor sees it without
-    /// the pressure that balances it, and the projection leaves a rotational remainder. In a
-    /// 1e4 Pa·s fluid at rest, steps of 50 ms from the start left speeds of 1e-3 m/s that
-    /// took seconds to decay; a ramp from 1 ms, under 5e-5 m/s (docs/validation.md). `None`:
-    /// no ramp.
-    pub first_time_step_s: Option<f64>,
-    pub pressure: PressureSettings,
-    /// `None` switches the collision treatment off.
-    pub collision: Option<Collision>,
-    /// Repulsion of fluid pairs closer than l0 after the pressure correction; `None`: off.
-    pub pair_repulsion: Option<PairRepulsion>,
-    /// Particle shifting after each step; `None` switches it off.
-    pub shifting: Option<Shifting>,
-    pub free_surface: FreeSurface,
-    /// Verlet skin of the neighbour list, in units of l0.
-    pub neighbour_skin_ratio: f64,
-    /// Reorder particles by cell every this many steps (0: never).
-    pub reorder_every: u64,
-    /// A fluid particle faster than this stops the run (blow-up guard).
-    pub max_velocity_m_per_s: f64,
-    pub viscosity: ViscosityScheme,
-    /// The discrete viscous operator: the MPS Laplacian or the stress form.
-    pub viscous_form: ViscousForm,
-    /// Start each implicit viscosity solve from the velocity the last solve gave the particle
-    /// (see `terms::viscosity`): in slow viscous flow, as in the compression test, it cuts
-    /// the iterations by 4. Off by default: it moves results within the solver tolerance, and
-    /// the default jet grouting case, so perturbed, blew up at t = 0.249 s
-    /// (docs/performance.md).
-    pub viscous_warm_start: bool,
-    /// How the strain-rate tensor becomes the shear rate of the rheology laws.
-    pub shear_rate_invariant: ShearRateInvariant,
-    /// Smagorinsky constant C_s of the sub-particle-scale eddy viscosity (`None`: off). With
-    /// it the viscous step is implicit (the eddy viscosity is not known in advance).
-    pub smagorinsky: Option<f64>,
-}
-
-/// How the viscous term is integrated.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum ViscosityScheme {
-    /// Explicit, limited to dt ≤ 0.2 l0²/ν by the largest viscosity of any material.
-    Explicit,
-    /// Backward Euler by PCG, with the viscosities of the start of the step (lagged); no
-    /// time-step limit.
-    Implicit(SolverSettings),
-    /// Explicit when its limit, for the largest viscosity of any material, is no shorter than
-    /// the user's largest time step (water at the usual spacings); implicit otherwise.
-    Auto(SolverSettings),
-}
-
-impl<const D: usize> Config<D> {
-    /// Defaults for spacing `l0` in `domain`: re = 2.1 l0 (number density, gradient) and
-    /// 3.1 l0 (Laplacian), as in MPS-Basic; C = 0.2; collision at 0.5 l0 with e = 0.2.
-    pub fn new(domain: Domain<D>, spacing_m: f64) -> Self {
-        let mut gravity = Vect::<D>::zeros();
-        gravity[D - 1] = -9.81;
-        Self {
-            domain,
-            kernel: Kernel::new(D, spacing_m, 2.1, 3.1),
-            gravity_m_per_s2: gravity,
-            courant: 0.2,
-            max_time_step_s: 1e-3,
-            min_time_step_s: 1e-9,
-            first_time_step_s: None,
-            pressure: PressureSettings::default(),
-            collision: Some(Collision::default()),
-            pair_repulsion: None,
-            shifting: None,
-            free_surface: FreeSurface::default(),
-            neighbour_skin_ratio: 0.3,
-            reorder_every: 25,
-            max_velocity_m_per_s: 500.0,
-            viscosity: ViscosityScheme::Auto(SolverSettings {
-                relative_tolerance: 1e-8,
-                max_iterations: 5000,
-            }),
-            viscous_form: ViscousForm::default(),
-            viscous_warm_start: false,
-            shear_rate_invariant: ShearRateInvariant::default(),
-            smagorinsky: None,
-        }
-    }
-}
-
-/// Why a run stopped.
-#[derive(Debug, thiserror::Error, Clone, PartialEq)]
-pub enum StepError {
-    #[error(
-        "the run blew up at step {step} (t = {time_s:.6} s): particle {id} has a non-finite {what}"
-    )]
-    NonFinite {
-        step: u64,
-        time_s: f64,
-        id: u32,
-        what: &'static str,
-    },
-    #[error(
-        "the run blew up at step {step} (t = {time_s:.6} s): particle {id} reached {speed_m_per_s:.3e} m/s, above the limit of {limit_m_per_s} m/s"
-    )]
-    Runaway {
-        step: u64,
-        time_s: f64,
-        id: u32,
-        speed_m_per_s: f64,
-        limit_m_per_s: f64,
-    },
-    #[error(
-        "the run blew up at step {step} (t = {time_s:.6} s): the time step fell to {dt_s:.3e} s, below the minimum {min_s:.3e} s"
-    )]
-    TimeStepTooSmall {
-        step: u64,
-        time_s: f64,
-        dt_s: f64,
-        min_s: f64,
-    },
-    #[error("no fluid particle is left at step {step} (t = {time_s:.6} s)")]
-    NoFluid { step: u64, time_s: f64 },
-}
 
 /// What one step did.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -385,14 +250,7 @@ impl<const D: usize> Simulation<D> {
     /// Advances one step, of at most `max_dt_s`.
     pub fn step(&mut self, max_dt_s: f64) -> Result<StepReport, StepError> {
         let dt = self.next_time_step().min(max_dt_s);
-        if dt < self.config.min_time_step_s {
-            return Err(StepError::TimeStepTooSmall {
-                step: self.steps,
-                time_s: self.time_s,
-                dt_s: dt,
-                min_s: self.config.min_time_step_s,
-            });
-        }
+        guard::check_time_step(dt, self.config.min_time_step_s, self.steps, self.time_s)?;
         self.emit(dt);
         let mut rebuilds = 0;
         if self.config.reorder_every > 0 && self.steps.is_multiple_of(self.config.reorder_every) {
@@ -664,53 +522,12 @@ impl<const D: usize> Simulation<D> {
         gone
     }
 
-    /// Blow-up guard; also records the largest fluid speed for the next Courant limit.
+    /// The guard ([`guard::check`]); records the largest fluid speed for the next Courant
+    /// limit.
     fn check(&mut self) -> Result<(), StepError> {
-        let p = &self.particles;
+        let limit = self.config.max_velocity_m_per_s;
         let (step, time_s) = (self.steps, self.time_s);
-        let worst = (0..p.len())
-            .into_par_iter()
-            .filter(|&i| p.kind[i] == Kind::Fluid)
-            .map(|i| (p.velocity[i].norm(), i))
-            .reduce(
-                || (-1.0, usize::MAX),
-                |a, b| if b.0 > a.0 || b.0.is_nan() { b } else { a },
-            );
-        if worst.1 == usize::MAX {
-            // Before an active nozzle's first row there is legitimately no fluid.
-            if self.nozzles.iter().any(|n| n.active) {
-                self.max_speed = 0.0;
-                return Ok(());
-            }
-            return Err(StepError::NoFluid { step, time_s });
-        }
-        let id = p.id[worst.1];
-        let bad = |v: &Vect<D>| !v.iter().all(|x| x.is_finite());
-        let broken =
-            |i: usize| bad(&p.position[i]) || bad(&p.velocity[i]) || !p.pressure[i].is_finite();
-        if let Some(i) = (0..p.len()).into_par_iter().find_first(|&i| broken(i)) {
-            let what = if p.pressure[i].is_finite() {
-                "position or velocity"
-            } else {
-                "pressure"
-            };
-            return Err(StepError::NonFinite {
-                step,
-                time_s,
-                id: p.id[i],
-                what,
-            });
-        }
-        if worst.0 > self.config.max_velocity_m_per_s {
-            return Err(StepError::Runaway {
-                step,
-                time_s,
-                id,
-                speed_m_per_s: worst.0,
-                limit_m_per_s: self.config.max_velocity_m_per_s,
-            });
-        }
-        self.max_speed = worst.0;
+        self.max_speed = guard::check(&self.particles, &self.nozzles, limit, step, time_s)?;
         Ok(())
     }
 

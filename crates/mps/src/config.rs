@@ -1,0 +1,111 @@
+//! The settings of a run: the numerical and physical choices a [`Simulation`] is built from,
+//! with the engine's defaults ([`Config::new`]).
+//!
+//! [`Simulation`]: crate::Simulation
+
+use crate::domain::Domain;
+use crate::kernel::Kernel;
+use crate::rheology::ShearRateInvariant;
+use crate::solve::SolverSettings;
+use crate::terms::collision::Collision;
+use crate::terms::free_surface::FreeSurface;
+use crate::terms::pressure::PressureSettings;
+use crate::terms::repulsion::PairRepulsion;
+use crate::terms::shifting::Shifting;
+use crate::terms::viscosity::ViscousForm;
+use crate::vector::Vect;
+
+/// Numerical and physical settings of a run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Config<const D: usize> {
+    pub domain: Domain<D>,
+    pub kernel: Kernel,
+    pub gravity_m_per_s2: Vect<D>,
+    /// Courant number C: Δt ≤ C l0 / |u|max.
+    pub courant: f64,
+    pub max_time_step_s: f64,
+    /// A step shorter than this means the run has blown up.
+    pub min_time_step_s: f64,
+    /// Start-up ramp: step n is at most `first · 1.05ⁿ`. Gravity (or any load) switched on
+    /// at t = 0 is an impulse; taken in one long step, the viscous predictor sees it without
+    /// the pressure that balances it, and the projection leaves a rotational remainder. In a
+    /// 1e4 Pa·s fluid at rest, steps of 50 ms from the start left speeds of 1e-3 m/s that
+    /// took seconds to decay; a ramp from 1 ms, under 5e-5 m/s (docs/validation.md). `None`:
+    /// no ramp.
+    pub first_time_step_s: Option<f64>,
+    pub pressure: PressureSettings,
+    /// `None` switches the collision treatment off.
+    pub collision: Option<Collision>,
+    /// Repulsion of fluid pairs closer than l0 after the pressure correction; `None`: off.
+    pub pair_repulsion: Option<PairRepulsion>,
+    /// Particle shifting after each step; `None` switches it off.
+    pub shifting: Option<Shifting>,
+    pub free_surface: FreeSurface,
+    /// Verlet skin of the neighbour list, in units of l0.
+    pub neighbour_skin_ratio: f64,
+    /// Reorder particles by cell every this many steps (0: never).
+    pub reorder_every: u64,
+    /// A fluid particle faster than this stops the run (blow-up guard).
+    pub max_velocity_m_per_s: f64,
+    pub viscosity: ViscosityScheme,
+    /// The discrete viscous operator: the MPS Laplacian or the stress form.
+    pub viscous_form: ViscousForm,
+    /// Start each implicit viscosity solve from the velocity the last solve gave the particle
+    /// (see `terms::viscosity`): in slow viscous flow, as in the compression test, it cuts
+    /// the iterations by 4. Off by default: it moves results within the solver tolerance, and
+    /// the default jet grouting case, so perturbed, blew up at t = 0.249 s
+    /// (docs/performance.md).
+    pub viscous_warm_start: bool,
+    /// How the strain-rate tensor becomes the shear rate of the rheology laws.
+    pub shear_rate_invariant: ShearRateInvariant,
+    /// Smagorinsky constant C_s of the sub-particle-scale eddy viscosity (`None`: off). With
+    /// it the viscous step is implicit (the eddy viscosity is not known in advance).
+    pub smagorinsky: Option<f64>,
+}
+
+/// How the viscous term is integrated.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ViscosityScheme {
+    /// Explicit, limited to dt ≤ 0.2 l0²/ν by the largest viscosity of any material.
+    Explicit,
+    /// Backward Euler by PCG, with the viscosities of the start of the step (lagged); no
+    /// time-step limit.
+    Implicit(SolverSettings),
+    /// Explicit when its limit, for the largest viscosity of any material, is no shorter than
+    /// the user's largest time step (water at the usual spacings); implicit otherwise.
+    Auto(SolverSettings),
+}
+
+impl<const D: usize> Config<D> {
+    /// Defaults for spacing `l0` in `domain`: re = 2.1 l0 (number density, gradient) and
+    /// 3.1 l0 (Laplacian), as in MPS-Basic; C = 0.2; collision at 0.5 l0 with e = 0.2.
+    pub fn new(domain: Domain<D>, spacing_m: f64) -> Self {
+        let mut gravity = Vect::<D>::zeros();
+        gravity[D - 1] = -9.81;
+        Self {
+            domain,
+            kernel: Kernel::new(D, spacing_m, 2.1, 3.1),
+            gravity_m_per_s2: gravity,
+            courant: 0.2,
+            max_time_step_s: 1e-3,
+            min_time_step_s: 1e-9,
+            first_time_step_s: None,
+            pressure: PressureSettings::default(),
+            collision: Some(Collision::default()),
+            pair_repulsion: None,
+            shifting: None,
+            free_surface: FreeSurface::default(),
+            neighbour_skin_ratio: 0.3,
+            reorder_every: 25,
+            max_velocity_m_per_s: 500.0,
+            viscosity: ViscosityScheme::Auto(SolverSettings {
+                relative_tolerance: 1e-8,
+                max_iterations: 5000,
+            }),
+            viscous_form: ViscousForm::default(),
+            viscous_warm_start: false,
+            shear_rate_invariant: ShearRateInvariant::default(),
+            smagorinsky: None,
+        }
+    }
+}
