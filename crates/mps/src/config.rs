@@ -7,6 +7,7 @@ use crate::domain::Domain;
 use crate::kernel::Kernel;
 use crate::rheology::ShearRateInvariant;
 use crate::solve::SolverSettings;
+use crate::terms::Correction;
 use crate::terms::collision::Collision;
 use crate::terms::free_surface::FreeSurface;
 use crate::terms::pressure::PressureSettings;
@@ -107,5 +108,69 @@ impl<const D: usize> Config<D> {
             shear_rate_invariant: ShearRateInvariant::default(),
             smagorinsky: None,
         }
+    }
+}
+
+/// An ordered list of corrections (see [`Correction`]).
+pub(crate) type Corrections<const D: usize> = Vec<Box<dyn Correction<D>>>;
+
+impl<const D: usize> Config<D> {
+    /// The corrections applied after the predicted positions and before the number density,
+    /// in order: the collision treatment.
+    pub(crate) fn corrections_before_pressure(&self) -> Corrections<D> {
+        let mut list: Corrections<D> = Vec::new();
+        if let Some(collision) = self.collision {
+            list.push(Box::new(collision));
+        }
+        list
+    }
+
+    /// The corrections applied after the pressure-gradient correction, in order: the pair
+    /// repulsion, then shifting.
+    pub(crate) fn corrections_after_pressure(&self) -> Corrections<D> {
+        let mut list: Corrections<D> = Vec::new();
+        if let Some(repulsion) = self.pair_repulsion {
+            list.push(Box::new(repulsion));
+        }
+        if let Some(shifting) = self.shifting {
+            list.push(Box::new(shifting));
+        }
+        list
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn names<const D: usize>(list: &Corrections<D>) -> Vec<&'static str> {
+        list.iter().map(|c| c.name()).collect()
+    }
+
+    fn config() -> Config<2> {
+        let domain = Domain::new(Vect::<2>::zeros(), Vect::<2>::repeat(1.0));
+        Config::new(domain, 0.01)
+    }
+
+    #[test]
+    fn the_defaults_collide_before_the_pressure_and_correct_nothing_after() {
+        let c = config();
+        assert_eq!(names(&c.corrections_before_pressure()), ["collision"]);
+        assert!(c.corrections_after_pressure().is_empty());
+    }
+
+    #[test]
+    fn repulsion_comes_before_shifting_after_the_pressure() {
+        let mut c = config();
+        c.collision = None;
+        c.pair_repulsion = Some(PairRepulsion { coefficient: 0.05 });
+        c.shifting = Some(Shifting { coefficient: 0.005 });
+        assert!(c.corrections_before_pressure().is_empty());
+        assert_eq!(
+            names(&c.corrections_after_pressure()),
+            ["pair repulsion", "shifting"]
+        );
+        c.pair_repulsion = None;
+        assert_eq!(names(&c.corrections_after_pressure()), ["shifting"]);
     }
 }

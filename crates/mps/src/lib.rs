@@ -14,6 +14,7 @@
 //! Conventions: SI units throughout; the last axis is vertical (y in 2D, z in 3D).
 
 pub mod bodies;
+pub(crate) mod boundary;
 pub mod config;
 pub mod domain;
 pub mod geometry;

@@ -1,7 +1,11 @@
-//! The simulation: state and the semi-implicit time step. The settings are in
-//! [`crate::config`], the blow-up guard in [`crate::guard`].
+//! The simulation: its state and the semi-implicit time step ([`Simulation::step`]), a list
+//! of phases, each one call to a term ([`crate::terms`]), to a boundary (the nozzles'
+//! inflow, the outflow, the bodies' motion: `boundary/`) or to the guard ([`crate::guard`]).
+//! The settings are in [`crate::config`].
 
-use crate::bodies::{Body, Loads, NO_BODY, Nozzle, Outlet};
+use crate::bodies::{Body, Loads, Nozzle, Outlet};
+use crate::boundary::{inflow, kinematics, outflow};
+use crate::config::Corrections;
 use crate::guard;
 use crate::material::Material;
 use crate::neighbours::Neighbours;
@@ -54,6 +58,9 @@ pub struct StepReport {
 
 /// A running MPS simulation.
 pub struct Simulation<const D: usize> {
+    /// The settings. [`Simulation::new`] builds the viscosity scheme, the pressure solver
+    /// (from `pressure`) and the lists of corrections (from `collision`, `pair_repulsion` and
+    /// `shifting`) from them: set those before.
     pub config: Config<D>,
     pub particles: Particles<D>,
     pub materials: Vec<Material>,
@@ -68,6 +75,10 @@ pub struct Simulation<const D: usize> {
     emitted: usize,
     next_id: u32,
     explicit: Vec<Box<dyn ExplicitTerm<D>>>,
+    /// Corrections of the predicted positions, before the number density (collision).
+    before_pressure: Corrections<D>,
+    /// Corrections after the pressure-gradient correction (pair repulsion, shifting).
+    after_pressure: Corrections<D>,
     implicit_viscosity: Option<ImplicitViscosity>,
     /// The Young–Laplace pressure of the free surface, when a material has a surface tension.
     surface_tension: Option<SurfaceTension>,
@@ -79,13 +90,15 @@ pub struct Simulation<const D: usize> {
     steps: u64,
     removed: usize,
     max_speed: f64,
+    /// The accelerations of the prediction, then the work buffer of the later phases.
     buffer: Vec<Vect<D>>,
     loads: Loads<D>,
 }
 
 impl<const D: usize> Simulation<D> {
-    /// A simulation with gravity, surface tension when a material has one, and the viscosity
-    /// scheme of `config`.
+    /// A simulation with gravity, surface tension when a material has one, the viscosity
+    /// scheme of `config` and its corrections (collision before the pressure; pair repulsion,
+    /// then shifting, after it).
     pub fn new(config: Config<D>, particles: Particles<D>, materials: Vec<Material>) -> Self {
         let mut explicit: Vec<Box<dyn ExplicitTerm<D>>> = vec![Box::new(Gravity {
             acceleration_m_per_s2: config.gravity_m_per_s2,
@@ -131,6 +144,8 @@ impl<const D: usize> Simulation<D> {
         let skin = config.neighbour_skin_ratio * config.kernel.spacing_m;
         let neighbours = Neighbours::new(config.kernel.re_max(), skin);
         let pressure = PressureSolver::new(config.pressure, config.viscous_form);
+        let before_pressure = config.corrections_before_pressure();
+        let after_pressure = config.corrections_after_pressure();
         Self {
             config,
             particles,
@@ -141,6 +156,8 @@ impl<const D: usize> Simulation<D> {
             emitted: 0,
             next_id,
             explicit,
+            before_pressure,
+            after_pressure,
             implicit_viscosity,
             surface_tension,
             surface_pressure: Vec::new(),
@@ -225,10 +242,10 @@ impl<const D: usize> Simulation<D> {
         dt
     }
 
-    fn ensure_neighbours(&mut self) -> u32 {
+    fn ensure_neighbours(&mut self) {
         let p = &self.particles;
         self.neighbours
-            .ensure(&self.config.domain, &p.position, &p.kind) as u32
+            .ensure(&self.config.domain, &p.position, &p.kind);
     }
 
     /// Advances one step towards the time `target_s` (the end of the run, or of a stage),
@@ -247,34 +264,105 @@ impl<const D: usize> Simulation<D> {
         self.step(dt)
     }
 
-    /// Advances one step, of at most `max_dt_s`.
+    /// Advances one step, of at most `max_dt_s`: the phases below, in order.
     pub fn step(&mut self, max_dt_s: f64) -> Result<StepReport, StepError> {
+        // Time step: the Courant and term limits, capped; one too short means a blow-up.
         let dt = self.next_time_step().min(max_dt_s);
         guard::check_time_step(dt, self.config.min_time_step_s, self.steps, self.time_s)?;
+        // Inflow: the active nozzles emit the rows they owe, or drive the fluid in their way.
         self.emit(dt);
-        let mut rebuilds = 0;
-        if self.config.reorder_every > 0 && self.steps.is_multiple_of(self.config.reorder_every) {
-            self.reorder_by_cell();
-        }
-        rebuilds += self.ensure_neighbours();
+        // Every `reorder_every` steps, the particles are sorted by cell, for memory locality.
+        self.reorder_if_due();
+        // The neighbour list of the prediction (the rebuilds from here on are reported).
+        let builds = self.neighbours.builds();
+        self.ensure_neighbours();
+        // Bodies: their particles take the rigid velocity, which the viscous terms see.
+        kinematics::set_body_velocities(&self.bodies, &mut self.particles);
+        // Prediction: viscosities, explicit terms, pressure predictor, implicit viscosity.
+        let viscosity = self.predict_velocity(dt);
+        // The viscous loads on the bodies, from the predicted velocities, before any move.
+        self.record_viscous_loads(dt);
+        // Motion: the fluid to its predicted positions; bodies, nozzles and outlets rigidly.
+        self.advance(dt);
+        // Corrections of the predicted state (collision), before the density is measured.
+        let collisions = self.correct_before_pressure(dt);
+        // Number density and free surface, on a neighbour list brought up to date.
+        self.detect_free_surface(dt);
+        // Pressure: the Poisson equation (with σκ at the surface in the classic projection).
+        let pressure = self.solve_pressure(dt);
+        // The pressure loads on the bodies, from the new pressures.
+        self.record_pressure_loads(dt);
+        // Projection: the pressure-gradient correction of velocities and positions.
+        self.correct_pressure(dt);
+        // Corrections of the projected state (pair repulsion, then shifting).
+        self.correct_after_pressure(dt);
+        // The clock: the outflow and the guard see the end of the step.
+        self.time_s += dt;
+        self.steps += 1;
+        // Outflow: periodic axes wrap; fluid out of the domain or in an outlet is removed.
+        let removed = self.remove_escaped();
+        // Guard: stops on a non-finite state, a runaway or no fluid; keeps the top speed.
+        self.check()?;
+        Ok(StepReport {
+            step: self.steps,
+            time_s: self.time_s,
+            dt_s: dt,
+            pressure,
+            collisions,
+            viscosity,
+            removed,
+            max_speed_m_per_s: self.max_speed,
+            neighbour_rebuilds: (self.neighbours.builds() - builds) as u32,
+        })
+    }
 
-        // 1. Apparent viscosities, explicit terms, implicit viscosity → predicted velocity,
-        //    then predicted position.
-        let mut acc = std::mem::take(&mut self.buffer);
+    /// Inflow ([`inflow::emit`]); new particles invalidate the neighbour list.
+    fn emit(&mut self, dt: f64) {
+        let added = inflow::emit(
+            &mut self.nozzles,
+            &self.bodies,
+            &self.materials,
+            self.config.kernel.spacing_m,
+            &mut self.particles,
+            &mut self.next_id,
+            dt,
+        );
+        if added > 0 {
+            self.emitted += added;
+            self.neighbours.invalidate();
+        }
+    }
+
+    /// Every `reorder_every` steps (0: never), sorts the particles by cell.
+    fn reorder_if_due(&mut self) {
+        let every = self.config.reorder_every;
+        if every > 0 && self.steps.is_multiple_of(every) {
+            self.ensure_neighbours();
+            let order = self.neighbours.cell_order().to_vec();
+            self.particles.permute(&order);
+            self.neighbours.invalidate();
+        }
+    }
+
+    /// The predicted velocity: the apparent viscosities; the explicit accelerations and the
+    /// pressure predictor, u* = u + a Δt for the fluid; then the implicit viscosity solve, if
+    /// the scheme is implicit (its statistics).
+    fn predict_velocity(&mut self, dt: f64) -> Option<SolveStats> {
+        let acc = &mut self.buffer;
         acc.clear();
         acc.resize(self.particles.len(), Vect::<D>::zeros());
-        self.set_body_velocities();
         let ctx = context(&self.config, &self.materials, &self.neighbours, dt);
+        let c = &self.config;
         update_viscosity(
             &ctx,
             &mut self.particles,
-            self.config.shear_rate_invariant,
-            self.config.smagorinsky,
+            c.shear_rate_invariant,
+            c.smagorinsky,
         );
         for term in &self.explicit {
-            term.accelerate(&ctx, &self.particles, &mut acc);
+            term.accelerate(&ctx, &self.particles, acc);
         }
-        self.pressure.predict(&ctx, &self.particles, &mut acc);
+        self.pressure.predict(&ctx, &self.particles, acc);
         let p = &mut self.particles;
         p.velocity
             .par_iter_mut()
@@ -284,242 +372,109 @@ impl<const D: usize> Simulation<D> {
                     *u += a * dt;
                 }
             });
-        let viscosity = self
-            .implicit_viscosity
+        self.implicit_viscosity
             .as_mut()
-            .and_then(|v| v.solve(&ctx, p));
+            .and_then(|v| v.solve(&ctx, p))
+    }
+
+    /// The viscous force of the fluid on each body (nothing without bodies).
+    fn record_viscous_loads(&mut self, dt: f64) {
         let nb = self.bodies.len();
-        if nb > 0 {
-            self.loads.reset(p.len(), nb);
-            body_loads(&ctx, p, self.config.viscous_form, &mut self.loads);
-            for (b, body) in self.bodies.iter_mut().enumerate() {
-                body.viscous_force_n = self.loads.total(b);
-            }
+        if nb == 0 {
+            return;
         }
-        let bodies = &self.bodies;
-        let centres: Vec<Vect<D>> = bodies
-            .iter()
-            .map(|b| b.centre_m + b.velocity_m_per_s * dt)
-            .collect();
-        for n in self.nozzles.iter_mut() {
-            if let Some(b) = n.body {
-                let tip = bodies[b].displace(&(n.position_m + n.direction), dt);
-                n.position_m = bodies[b].displace(&n.position_m, dt);
-                n.direction = (tip - n.position_m).normalize();
-            }
+        let ctx = context(&self.config, &self.materials, &self.neighbours, dt);
+        self.loads.reset(self.particles.len(), nb);
+        let form = self.config.viscous_form;
+        body_loads(&ctx, &self.particles, form, &mut self.loads);
+        for (b, body) in self.bodies.iter_mut().enumerate() {
+            body.viscous_force_n = self.loads.total(b);
         }
-        p.velocity
-            .par_iter()
-            .zip(p.position.par_iter_mut())
-            .zip(p.kind.par_iter().zip(p.body.par_iter()))
-            .for_each(|((u, x), (k, b))| {
-                if *k == Kind::Fluid {
-                    *x += *u * dt;
-                } else if *b != NO_BODY {
-                    *x = bodies[*b as usize].displace(x, dt);
-                }
-            });
+    }
 
-        // The rotation axes, and the outlets, move with their bodies.
-        for o in self.outlets.iter_mut() {
-            if let Some(b) = o.body {
-                o.shape.translate(&(centres[b] - self.bodies[b].centre_m));
-            }
-        }
-        for (b, c) in self.bodies.iter_mut().zip(centres) {
-            b.centre_m = c;
-        }
+    /// Motion ([`kinematics::advance`]).
+    fn advance(&mut self, dt: f64) {
+        kinematics::advance(
+            &mut self.bodies,
+            &mut self.nozzles,
+            &mut self.outlets,
+            &mut self.particles,
+            dt,
+        );
+    }
 
-        // 2. Collisions, 3. number density and free surface, 4. pressure.
-        rebuilds += self.ensure_neighbours();
-        let mut collisions = 0;
-        if let Some(col) = self.config.collision {
+    /// Applies the corrections before the pressure, in order, each on a neighbour list
+    /// brought up to date first; returns the sum of their counts (the collisions).
+    fn correct_before_pressure(&mut self, dt: f64) -> usize {
+        let mut count = 0;
+        for correction in &self.before_pressure {
+            let p = &self.particles;
+            self.neighbours
+                .ensure(&self.config.domain, &p.position, &p.kind);
             let ctx = context(&self.config, &self.materials, &self.neighbours, dt);
-            collisions = col.apply(&ctx, &mut self.particles, &mut acc);
+            count += correction.apply(&ctx, &mut self.particles, &mut self.buffer);
         }
-        rebuilds += self.ensure_neighbours();
+        count
+    }
+
+    /// Number density and free-surface detection, on a neighbour list brought up to date.
+    fn detect_free_surface(&mut self, dt: f64) {
+        self.ensure_neighbours();
         let ctx = context(&self.config, &self.materials, &self.neighbours, dt);
         self.config.free_surface.detect(&ctx, &mut self.particles);
-        // The classic projection takes σκ as the surface pressure; the incremental scheme
-        // does not use it (see [`PressureSolver::solve`]).
+    }
+
+    /// The pressure Poisson equation. The classic projection takes σκ as the surface
+    /// pressure; the incremental scheme does not use it (see [`PressureSolver::solve`]).
+    fn solve_pressure(&mut self, dt: f64) -> SolveStats {
+        let ctx = context(&self.config, &self.materials, &self.neighbours, dt);
         if let (Some(st), false) = (&self.surface_tension, self.config.pressure.incremental) {
             st.surface_pressures(&ctx, &self.particles, &mut self.surface_pressure);
         }
-        let stats = self
-            .pressure
-            .solve(&ctx, &mut self.particles, &self.surface_pressure);
-        if nb > 0 {
-            self.loads.reset(self.particles.len(), nb);
-            PressureSolver::body_loads(&ctx, &self.particles, &mut self.loads);
-            for (b, body) in self.bodies.iter_mut().enumerate() {
-                body.pressure_force_n = self.loads.total(b);
-            }
-        }
-        self.pressure.correct(&ctx, &mut self.particles, &mut acc);
-        if let Some(repulsion) = self.config.pair_repulsion {
-            repulsion.apply(&ctx, &mut self.particles, &mut acc);
-        }
-        if let Some(shifting) = self.config.shifting {
-            shifting.apply(&ctx, &mut self.particles, &mut acc);
-        }
-        self.buffer = acc;
-
-        self.time_s += dt;
-        self.steps += 1;
-        let removed = self.remove_escaped();
-        self.check()?;
-        Ok(StepReport {
-            step: self.steps,
-            time_s: self.time_s,
-            dt_s: dt,
-            pressure: stats,
-            collisions,
-            viscosity,
-            removed,
-            max_speed_m_per_s: self.max_speed,
-            neighbour_rebuilds: rebuilds,
-        })
+        self.pressure
+            .solve(&ctx, &mut self.particles, &self.surface_pressure)
     }
 
-    /// Emits the rows of particles the active nozzles owe after `dt`, or drives the fluid
-    /// in their way (see [`Nozzle`]).
-    fn emit(&mut self, dt: f64) {
-        let l0 = self.config.kernel.spacing_m;
-        let volume = l0.powi(D as i32);
-        let before = self.particles.len();
-        let clear = 0.9 * l0;
-        for n in self.nozzles.iter_mut().filter(|n| n.active) {
-            let rho = self.materials[n.material as usize].density_kg_per_m3;
-            n.pending_m3 += n.flow_m3_per_s * dt;
-            n.impulse_n_s += rho * n.flow_m3_per_s * n.speed_m_per_s * dt;
-            let row = n.row(l0);
-            let row_volume = row.len() as f64 * volume;
-            // Volume and momentum not delivered while the way was shut are not stored beyond
-            // two rows' worth: a long-blocked nozzle would otherwise fire a solid burst, a
-            // row every 0.9 l0, when it opens (several times the jet's momentum flux). The
-            // volume given up is counted.
-            let cap = 2.0 * row_volume;
-            if n.pending_m3 > cap {
-                n.lost_m3 += n.pending_m3 - cap;
-                n.pending_m3 = cap;
-            }
-            n.impulse_n_s = n.impulse_n_s.min(rho * cap * n.speed_m_per_s);
-            if n.pending_m3 < row_volume {
-                continue;
-            }
-            let p = &mut self.particles;
-            let dir = n.direction;
-            let near = |j: usize| {
-                row.iter()
-                    .any(|x| (p.position[j] - x).norm_squared() < clear * clear)
-            };
-            let blockers: Vec<usize> = (0..p.len()).into_par_iter().filter(|&j| near(j)).collect();
-            // A wall in the way makes the volume wait.
-            if blockers.iter().any(|&j| p.kind[j] != Kind::Fluid) {
-                continue;
-            }
-            let carried = n.body.map(|b| &self.bodies[b]);
-            let jet = |x: &Vect<D>| {
-                let mut u = dir * n.speed_m_per_s;
-                if let Some(b) = carried {
-                    u += b.velocity_at(x);
-                }
-                u
-            };
-            if blockers.is_empty() {
-                for x in &row {
-                    self.particles.push(Kind::Fluid, n.material, *x);
-                    *self.particles.velocity.last_mut().expect("just pushed") = jet(x);
-                    // Ids stay unique after removals: new ones continue the count.
-                    *self.particles.id.last_mut().expect("just pushed") = self.next_id;
-                    self.next_id += 1;
-                }
-                n.pending_m3 -= row_volume;
-                n.impulse_n_s -= rho * row_volume * n.speed_m_per_s;
-                continue;
-            }
-            for j in blockers {
-                let mass = self.materials[p.material[j] as usize].density_kg_per_m3 * volume;
-                let target = jet(&p.position[j]).dot(&dir);
-                let lack = mass * (target - p.velocity[j].dot(&dir));
-                let give = lack.min(n.impulse_n_s);
-                if give > 0.0 {
-                    p.velocity[j] += dir * (give / mass);
-                    n.impulse_n_s -= give;
-                }
-            }
-        }
-        let added = self.particles.len() - before;
-        if added > 0 {
-            self.emitted += added;
-            self.neighbours.invalidate();
-        }
-    }
-
-    /// Gives every body particle its body's rigid velocity.
-    fn set_body_velocities(&mut self) {
-        if self.bodies.is_empty() {
+    /// The pressure force of the fluid on each body (nothing without bodies).
+    fn record_pressure_loads(&mut self, dt: f64) {
+        let nb = self.bodies.len();
+        if nb == 0 {
             return;
         }
-        let bodies = &self.bodies;
-        let p = &mut self.particles;
-        p.velocity
-            .par_iter_mut()
-            .zip(p.position.par_iter().zip(p.body.par_iter()))
-            .for_each(|(u, (x, b))| {
-                if *b != NO_BODY {
-                    *u = bodies[*b as usize].velocity_at(x);
-                }
-            });
+        let ctx = context(&self.config, &self.materials, &self.neighbours, dt);
+        self.loads.reset(self.particles.len(), nb);
+        PressureSolver::body_loads(&ctx, &self.particles, &mut self.loads);
+        for (b, body) in self.bodies.iter_mut().enumerate() {
+            body.pressure_force_n = self.loads.total(b);
+        }
     }
 
-    fn reorder_by_cell(&mut self) {
-        self.ensure_neighbours();
-        let order = self.neighbours.cell_order().to_vec();
-        self.particles.permute(&order);
-        self.neighbours.invalidate();
+    /// The pressure-gradient correction of the fluid's velocities and positions.
+    fn correct_pressure(&mut self, dt: f64) {
+        let ctx = context(&self.config, &self.materials, &self.neighbours, dt);
+        self.pressure
+            .correct(&ctx, &mut self.particles, &mut self.buffer);
     }
 
-    /// Wraps periodic axes and removes fluid particles that left the domain or entered an
-    /// outlet.
+    /// Applies the corrections after the pressure, in order, all on the neighbour list of
+    /// the pressure solve (it is not brought up to date between them).
+    fn correct_after_pressure(&mut self, dt: f64) {
+        let ctx = context(&self.config, &self.materials, &self.neighbours, dt);
+        for correction in &self.after_pressure {
+            correction.apply(&ctx, &mut self.particles, &mut self.buffer);
+        }
+    }
+
+    /// Outflow ([`outflow::remove_escaped`]); returns how many particles it removed, and
+    /// counts those that left the domain.
     fn remove_escaped(&mut self) -> usize {
         let domain = &self.config.domain;
-        if domain.has_periodic_axis() {
-            self.particles
-                .position
-                .par_iter_mut()
-                .for_each(|x| domain.wrap(x));
-        }
-        let p = &self.particles;
-        let outlets = &self.outlets;
-        // Which outlet takes each particle (usize::MAX: it left the domain; None: it stays).
-        let taken: Vec<Option<usize>> = (0..p.len())
-            .into_par_iter()
-            .map(|i| {
-                let x = &p.position[i];
-                if !domain.contains(x) {
-                    return Some(usize::MAX);
-                }
-                if p.kind[i] != Kind::Fluid {
-                    return None;
-                }
-                outlets.iter().position(|o| o.shape.contains(x, 0.0))
-            })
-            .collect();
-        let mut keep = Vec::with_capacity(p.len());
-        for (i, t) in taken.iter().enumerate() {
-            match t {
-                None => keep.push(i as u32),
-                Some(usize::MAX) => self.removed += 1,
-                Some(o) => self.outlets[*o].count(p.material[i]),
-            }
-        }
-        let gone = p.len() - keep.len();
-        if gone > 0 {
-            self.particles.permute(&keep);
+        let removed = outflow::remove_escaped(domain, &mut self.outlets, &mut self.particles);
+        self.removed += removed.out_of_domain;
+        if removed.total > 0 {
             self.neighbours.invalidate();
         }
-        gone
+        removed.total
     }
 
     /// The guard ([`guard::check`]); records the largest fluid speed for the next Courant
