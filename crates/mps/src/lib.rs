@@ -7,9 +7,16 @@
 //!
 //! 1. explicit accelerations ([`terms::ExplicitTerm`]: gravity, viscosity) → predicted velocity
 //!    and position,
-//! 2. collision treatment against clumping ([`terms::collision`]),
+//! 2. corrections of the predicted state ([`terms::Correction`]): collision treatment
+//!    against clumping ([`terms::collision`]),
 //! 3. number density and free-surface detection ([`terms::free_surface`]),
-//! 4. pressure Poisson equation and pressure-gradient correction ([`terms::pressure`]).
+//! 4. pressure Poisson equation and pressure-gradient correction ([`terms::pressure`]),
+//! 5. corrections of the projected state, when switched on: pair repulsion
+//!    ([`terms::repulsion`]), then shifting ([`terms::shifting`]).
+//!
+//! Around them the step lets the nozzles emit, moves the bodies and what they carry, removes
+//! the fluid that left through an outlet or out of the domain, and checks for a blow-up
+//! ([`guard`]). The settings of a run are a [`Config`] ([`config`]).
 //!
 //! Conventions: SI units throughout; the last axis is vertical (y in 2D, z in 3D).
 
