@@ -7,15 +7,25 @@
 //!
 //! 1. explicit accelerations ([`terms::ExplicitTerm`]: gravity, viscosity) → predicted velocity
 //!    and position,
-//! 2. collision treatment against clumping ([`terms::collision`]),
+//! 2. corrections of the predicted state ([`terms::Correction`]): collision treatment
+//!    against clumping ([`terms::collision`]),
 //! 3. number density and free-surface detection ([`terms::free_surface`]),
-//! 4. pressure Poisson equation and pressure-gradient correction ([`terms::pressure`]).
+//! 4. pressure Poisson equation and pressure-gradient correction ([`terms::pressure`]),
+//! 5. corrections of the projected state, when switched on: pair repulsion
+//!    ([`terms::repulsion`]), then shifting ([`terms::shifting`]).
+//!
+//! Around them the step lets the nozzles emit, moves the bodies and what they carry, removes
+//! the fluid that left through an outlet or out of the domain, and checks for a blow-up
+//! ([`guard`]). The settings of a run are a [`Config`] ([`config`]).
 //!
 //! Conventions: SI units throughout; the last axis is vertical (y in 2D, z in 3D).
 
 pub mod bodies;
+pub(crate) mod boundary;
+pub mod config;
 pub mod domain;
 pub mod geometry;
+pub mod guard;
 pub mod io;
 pub mod kernel;
 pub mod material;
@@ -30,10 +40,12 @@ pub mod terms;
 pub mod vector;
 
 pub use bodies::{Body, NO_BODY};
+pub use config::Config;
 pub use domain::Domain;
+pub use guard::StepError;
 pub use kernel::Kernel;
 pub use material::Material;
 pub use particles::{Kind, Particles};
 pub use rheology::{Rheology, RheologyError, ShearRateInvariant};
-pub use simulation::{Config, Simulation, StepError, StepReport};
+pub use simulation::{Simulation, StepReport};
 pub use vector::Vect;
