@@ -351,6 +351,25 @@ pub(super) fn read_numerics(
             1e5,
         )?,
     };
+    // Each source has its own coefficient; the other one's would be silently inert.
+    let inert = if numerics.number_density_source {
+        n.source_blend
+            .as_ref()
+            .map(|q| ("numerics.source_blend", q, "\"mixed\""))
+    } else {
+        n.density_relaxation
+            .as_ref()
+            .map(|q| ("numerics.density_relaxation", q, "\"number-density\""))
+    };
+    if let Some((key, q, source)) = inert {
+        return c.err(
+            key,
+            q.span(),
+            format!(
+                "applies to ppe_source = {source} only, and this case's PPE source is the other one"
+            ),
+        );
+    }
     Ok(numerics)
 }
 

@@ -477,3 +477,36 @@ fn stl_walls_are_read_scaled_and_checked() {
     assert!(e.contains("region[0].unit"), "{e}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Water alone gets the free-surface scheme, a yield-stress material the mixed-source one;
+/// `scheme` picks either, other keys override it and are listed, and a coefficient of the
+/// PPE source the case does not use is refused.
+#[test]
+fn the_scheme_follows_the_materials_and_keys_override_it() {
+    use crate::model::Scheme;
+    let water = Case::from_toml(GOOD, "c").unwrap();
+    assert_eq!(water.scheme, Scheme::FreeSurface);
+    assert_eq!(water.numerics, Scheme::FreeSurface.numerics());
+    assert!(water.numerics_overrides.is_empty());
+    let soil = Case::from_toml(&with_soil("yield_parameter = 1e-4"), "c").unwrap();
+    assert_eq!(soil.scheme, Scheme::MixedSource);
+    let named = format!("{GOOD}[numerics]\nscheme = \"mixed-source\"\nshifting = 0.005\n");
+    let named = Case::from_toml(&named, "c").unwrap();
+    assert_eq!(named.scheme, Scheme::MixedSource);
+    assert_eq!(named.numerics_overrides, vec!["shifting".to_string()]);
+    assert_eq!(named.numerics.shifting, 0.005);
+    let e = error_of(&format!("{GOOD}[numerics]\nscheme = \"fast\"\n"));
+    assert!(
+        e.contains("numerics.scheme") && e.contains("free-surface"),
+        "{e}"
+    );
+    let e = error_of(&format!("{GOOD}[numerics]\nsource_blend = 0.1\n"));
+    assert!(
+        e.contains("numerics.source_blend") && e.contains("\"mixed\""),
+        "{e}"
+    );
+    let e = error_of(&format!(
+        "{GOOD}[numerics]\nppe_source = \"mixed\"\ndensity_relaxation = 0.3\n"
+    ));
+    assert!(e.contains("numerics.density_relaxation"), "{e}");
+}

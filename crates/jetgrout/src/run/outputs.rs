@@ -1,0 +1,93 @@
+//! The files a run writes while it runs: VTU frames with their PVD series, CSV frames.
+
+use super::RunError;
+use crate::soilcrete::Tracker;
+use mps::Simulation;
+use mps::io::{Field, Frame, csv, vtu};
+use std::path::{Path, PathBuf};
+
+pub(super) struct Outputs {
+    dir: PathBuf,
+    /// The VTU frames written, with their times.
+    pub(super) vtk: Vec<(f64, String)>,
+    /// The CSV frames written.
+    pub(super) csv: usize,
+}
+
+pub(super) fn io_err(path: &Path) -> impl Fn(std::io::Error) -> RunError + '_ {
+    move |e| RunError::Output {
+        path: path.display().to_string(),
+        reason: e.to_string(),
+    }
+}
+
+impl Outputs {
+    pub(super) fn new(dir: &Path, csv: bool) -> Result<Self, RunError> {
+        for sub in [dir.to_path_buf(), dir.join("vtk")]
+            .iter()
+            .chain(csv.then(|| dir.join("frames")).iter())
+        {
+            std::fs::create_dir_all(sub).map_err(io_err(sub))?;
+        }
+        if csv {
+            let t = dir.join("frames/times.csv");
+            std::fs::write(&t, "frame,time_s\n").map_err(io_err(&t))?;
+        }
+        Ok(Self {
+            dir: dir.to_path_buf(),
+            vtk: Vec::new(),
+            csv: 0,
+        })
+    }
+
+    pub(super) fn vtk<const D: usize>(
+        &mut self,
+        sim: &Simulation<D>,
+        tracker: Option<&Tracker>,
+    ) -> Result<(), RunError> {
+        let name = format!("frame_{:05}.vtu", self.vtk.len());
+        let path = self.dir.join("vtk").join(&name);
+        let flags = tracker.map(|t| t.flags(sim));
+        vtu::write(&path, &frame(sim, &soilcrete_field(&flags))).map_err(io_err(&path))?;
+        self.vtk.push((sim.time_s(), name));
+        // Rewritten after every frame, so that a run that stops early leaves a valid series.
+        let pvd = self.dir.join("vtk/particles.pvd");
+        vtu::write_pvd(&pvd, &self.vtk).map_err(io_err(&pvd))
+    }
+
+    pub(super) fn csv<const D: usize>(&mut self, sim: &Simulation<D>) -> Result<(), RunError> {
+        let path = self.dir.join(format!("frames/frame_{:05}.csv", self.csv));
+        csv::write(&path, &frame(sim, &[])).map_err(io_err(&path))?;
+        let times = self.dir.join("frames/times.csv");
+        let line = format!("{},{}\n", self.csv, sim.time_s());
+        use std::io::Write;
+        std::fs::OpenOptions::new()
+            .append(true)
+            .open(&times)
+            .and_then(|mut f| f.write_all(line.as_bytes()))
+            .map_err(io_err(&times))?;
+        self.csv += 1;
+        Ok(())
+    }
+}
+
+pub(super) fn frame<'a, const D: usize>(
+    sim: &'a Simulation<D>,
+    extra: &'a [Field<'a>],
+) -> Frame<'a, D> {
+    Frame {
+        particles: &sim.particles,
+        materials: &sim.materials,
+        extra,
+    }
+}
+
+pub(super) fn soilcrete_field(flags: &Option<Vec<f64>>) -> Vec<Field<'_>> {
+    flags
+        .iter()
+        .map(|f| Field {
+            name: "soilcrete",
+            values: f,
+        })
+        .collect()
+}

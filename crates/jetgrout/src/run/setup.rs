@@ -1,0 +1,290 @@
+//! The set-up of an engine run from a [`Case`]: particles, bodies, nozzles, outlets and
+//! numerics, and the process schedule applied between steps.
+
+use super::RunError;
+use crate::model::{Case, RegionKind, RegionShape};
+use mps::bodies::{Body, Nozzle, Outlet};
+use mps::geometry::{self, GeometryError, Region, Role, Shape};
+use mps::terms::collision::Collision;
+use mps::terms::pressure::{PpeSource, PressureGradient, WallPressure};
+use mps::terms::repulsion::PairRepulsion;
+use mps::terms::shifting::Shifting;
+use mps::terms::viscosity::ViscousForm;
+use mps::{Config, Domain, Kernel, Material, Simulation, Vect};
+
+/// Bytes of memory one particle needs, counting its neighbour list and PPE row.
+fn bytes_per_particle(dim: usize) -> f64 {
+    if dim == 2 { 1_000.0 } else { 4_000.0 }
+}
+
+fn available_memory_bytes() -> f64 {
+    std::fs::read_to_string("/proc/meminfo")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("MemAvailable:"))
+                .and_then(|l| {
+                    l.split_whitespace()
+                        .nth(1)
+                        .and_then(|k| k.parse::<f64>().ok())
+                })
+        })
+        .map_or(8.0 * 1024f64.powi(3), |kib| kib * 1024.0)
+}
+
+fn vect<const D: usize>(v: &[f64]) -> Vect<D> {
+    Vect::<D>::from_iterator(v.iter().copied())
+}
+
+/// Builds the engine simulation of a case (dimension `D` must match the case).
+pub fn build<const D: usize>(case: &Case) -> Result<Simulation<D>, RunError> {
+    assert_eq!(
+        case.dimension, D,
+        "build::<{D}> called for a {}D case",
+        case.dimension
+    );
+    let n = &case.numerics;
+    let mut domain = Domain::<D>::new(vect(&case.domain_min), vect(&case.domain_max));
+    for a in 0..D {
+        domain.periodic[a] = case.periodic[a];
+    }
+    let kernel = Kernel::new(D, case.spacing_m, n.re_number_density, n.re_laplacian);
+    let regions: Vec<Region<D>> = case
+        .regions
+        .iter()
+        .filter(|r| r.kind != RegionKind::Outlet)
+        .map(|r| Region {
+            shape: shape(&r.shape),
+            role: match r.kind {
+                RegionKind::Fluid => Role::Fluid,
+                RegionKind::Void => Role::Void,
+                _ => Role::Wall,
+            },
+            material: r.material as u16,
+            body: r.body.map_or(mps::NO_BODY, |b| b as u16),
+        })
+        .collect();
+    let estimate = geometry::estimate_count(&domain, case.spacing_m, kernel.re_max(), &regions);
+    let need = estimate * bytes_per_particle(D);
+    let have = available_memory_bytes();
+    if need > 0.8 * have {
+        return Err(RunError::Setup(format!(
+            "spacing {} m would create about {:.3e} particles needing about {:.1} GiB, more than the {:.1} GiB of memory available; use a coarser spacing",
+            case.spacing_m,
+            estimate,
+            need / 1024f64.powi(3),
+            have / 1024f64.powi(3)
+        )));
+    }
+    let particles = geometry::fill(&domain, case.spacing_m, kernel.re_max(), &regions).map_err(|e| {
+        RunError::Setup(match e {
+            GeometryError::OutsideDomain { index } => {
+                // The index counts the regions handed to the engine, outlets left out.
+                let index = (0..case.regions.len())
+                    .filter(|&k| case.regions[k].kind != RegionKind::Outlet)
+                    .nth(index)
+                    .unwrap_or(index);
+                format!(
+                "region[{index}] ({}) lies outside the domain (tank walls add {:.4} m around the tank)",
+                describe(&case.regions[index].shape),
+                geometry::wall_depth(kernel.re_max(), case.spacing_m).ceil() * case.spacing_m
+            )
+            }
+            GeometryError::NoFluid => "no fluid particle: every fluid region lies inside a wall or outside the domain".into(),
+        })
+    })?;
+    let mut config = Config::new(domain, case.spacing_m);
+    config.kernel = kernel;
+    config.gravity_m_per_s2 = vect(&case.gravity_m_per_s2);
+    config.courant = case.courant;
+    config.max_time_step_s = case.max_time_step_s;
+    config.min_time_step_s = case.min_time_step_s;
+    config.first_time_step_s = case.first_time_step_s;
+    config.pressure.source = if n.number_density_source {
+        PpeSource::NumberDensity {
+            relaxation: n.density_relaxation,
+        }
+    } else {
+        PpeSource::Mixed {
+            blend: n.source_blend,
+        }
+    };
+    config.pressure.max_density_error = n.max_density_error;
+    config.pressure.compressibility_per_pa = n.compressibility_per_pa;
+    config.pressure.solver.relative_tolerance = n.ppe_tolerance;
+    config.pressure.solver.max_iterations = n.ppe_max_iterations;
+    config.pressure.clamp_negative = n.clamp_negative_pressure;
+    config.pressure.gradient = if n.corrected_gradient {
+        PressureGradient::Corrected
+    } else {
+        PressureGradient::MinimumPressure
+    };
+    config.pressure.wall_pressure = if n.extrapolated_wall_pressure {
+        WallPressure::Extrapolated
+    } else {
+        WallPressure::Solved
+    };
+    config.pressure.incremental = n.incremental_pressure;
+    config.viscous_form = if n.stress_viscosity {
+        ViscousForm::Stress
+    } else {
+        ViscousForm::Laplacian
+    };
+    config.smagorinsky = (n.smagorinsky > 0.0).then_some(n.smagorinsky);
+    config.pair_repulsion = (n.pair_repulsion > 0.0).then_some(PairRepulsion {
+        coefficient: n.pair_repulsion,
+    });
+    config.shifting = (n.shifting > 0.0).then_some(Shifting {
+        coefficient: n.shifting,
+    });
+    config.collision = n.collision.then_some(Collision {
+        distance_ratio: n.collision_distance,
+        restitution: n.restitution,
+    });
+    config.free_surface.number_density_ratio = n.surface_number_density_ratio;
+    config.free_surface.neighbour_ratio = n.surface_neighbour_ratio;
+    config.neighbour_skin_ratio = n.neighbour_skin;
+    config.reorder_every = n.reorder_every;
+    config.max_velocity_m_per_s = n.max_velocity_m_per_s;
+    let materials = case
+        .materials
+        .iter()
+        .map(|m| {
+            Material::new(&m.name, m.density_kg_per_m3, m.rheology)
+                .with_surface_tension(m.surface_tension_n_per_m)
+        })
+        .collect();
+    let mut sim = Simulation::new(config, particles, materials);
+    sim.set_bodies(
+        case.bodies
+            .iter()
+            .map(|b| {
+                let mut body = Body::new(b.name.clone(), vect(&b.centre_m));
+                body.velocity_m_per_s = vect(&b.velocity_m_per_s);
+                body.angular_velocity_rad_per_s = b.angular_velocity_rad_per_s;
+                body
+            })
+            .collect(),
+    );
+    sim.outlets = case
+        .regions
+        .iter()
+        .filter(|r| r.kind == RegionKind::Outlet)
+        .map(|r| Outlet::new(shape(&r.shape), r.body))
+        .collect();
+    sim.nozzles = case
+        .nozzles
+        .iter()
+        .map(|n| Nozzle {
+            material: n.material as u16,
+            body: n.body,
+            position_m: vect(&n.position_m),
+            direction: vect(&n.direction),
+            speed_m_per_s: n.speed_m_per_s,
+            flow_m3_per_s: n.flow_m3_per_s,
+            // Rounded up, so that one row per 0.9 l0 of travel carries at least Q.
+            across: ((n.diameter_m / case.spacing_m - 1e-9).ceil() as usize).max(1),
+            pending_m3: 0.0,
+            impulse_n_s: 0.0,
+            lost_m3: 0.0,
+            active: n.start_s <= 0.0,
+        })
+        .collect();
+    Ok(sim)
+}
+
+fn shape<const D: usize>(s: &RegionShape) -> Shape<D> {
+    match s {
+        RegionShape::Box { min, max } => Shape::Box {
+            min: vect(min),
+            max: vect(max),
+        },
+        RegionShape::Cylinder {
+            base,
+            axis,
+            radius_m,
+            height_m,
+        } => Shape::Cylinder {
+            base: vect(base),
+            axis: vect(axis),
+            radius: *radius_m,
+            height: *height_m,
+        },
+        RegionShape::Tank {
+            inner_min,
+            inner_max,
+            open_top,
+        } => Shape::Tank {
+            inner_min: vect(inner_min),
+            inner_max: vect(inner_max),
+            open_top: *open_top,
+        },
+        RegionShape::Ball { centre, radius_m } => Shape::Ball {
+            centre: vect(centre),
+            radius: *radius_m,
+        },
+        RegionShape::Mesh(m) => Shape::Mesh(m.clone()),
+    }
+}
+
+fn describe(s: &RegionShape) -> String {
+    match s {
+        RegionShape::Box { min, max } => format!("box {min:?}..{max:?}"),
+        RegionShape::Cylinder {
+            base,
+            radius_m,
+            height_m,
+            ..
+        } => format!("cylinder at {base:?}, r {radius_m}, h {height_m}"),
+        RegionShape::Tank {
+            inner_min,
+            inner_max,
+            ..
+        } => format!("tank {inner_min:?}..{inner_max:?}"),
+        RegionShape::Ball { centre, radius_m } => format!("ball at {centre:?}, r {radius_m}"),
+        RegionShape::Mesh(m) => format!("STL mesh spanning {:?}", m.bounds()),
+    }
+}
+
+/// Sets the motion of the scheduled bodies and the spray of their nozzles for time `t`
+/// (after the last stage they stop and their nozzles close); returns the end of the current
+/// stage (infinite without one).
+pub fn apply_stage<const D: usize>(case: &Case, sim: &mut Simulation<D>, t: f64) -> f64 {
+    let eps = 1e-9;
+    let mut start = 0.0;
+    let mut current = None;
+    for st in &case.stages {
+        if current.is_none() && t < start + st.duration_s - eps {
+            current = Some((st, start + st.duration_s));
+        }
+        start += st.duration_s;
+    }
+    for st in &case.stages {
+        let b = &mut sim.bodies[st.body];
+        b.velocity_m_per_s = Vect::<D>::zeros();
+        b.angular_velocity_rad_per_s = 0.0;
+        for n in sim.nozzles.iter_mut().filter(|n| n.body == Some(st.body)) {
+            n.active = false;
+        }
+    }
+    let Some((st, end)) = current else {
+        return f64::INFINITY;
+    };
+    let b = &mut sim.bodies[st.body];
+    b.velocity_m_per_s[D - 1] = st.vertical_speed_m_per_s;
+    b.angular_velocity_rad_per_s = st.angular_velocity_rad_per_s;
+    if let Some(spray) = &st.spray {
+        let count = sim
+            .nozzles
+            .iter()
+            .filter(|n| n.body == Some(st.body))
+            .count();
+        for n in sim.nozzles.iter_mut().filter(|n| n.body == Some(st.body)) {
+            n.active = true;
+            n.material = spray.material as u16;
+            n.speed_m_per_s = spray.speed_m_per_s;
+            n.flow_m3_per_s = spray.flow_m3_per_s / count as f64;
+        }
+    }
+    end
+}
