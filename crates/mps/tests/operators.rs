@@ -72,28 +72,22 @@ fn check<const D: usize>(re_lap_ratio: f64) -> (f64, f64, f64) {
     (e_lap, e_grad, e_div)
 }
 
+/// On a full lattice the operators are exact for these fields by construction of n0 and λ;
+/// what is left is rounding (measured below 1e-13), so the bar is 1e-10 (was 3 %).
+const BAR_EXACT: f64 = 1e-10;
+
 #[test]
 fn operators_are_exact_enough_in_2d() {
     let (lap, grad, div) = check::<2>(3.1);
-    println!(
-        "2D: Laplacian error {:.3}%, gradient {:.3}%, divergence {:.3}%",
-        100.0 * lap,
-        100.0 * grad,
-        100.0 * div
-    );
-    assert!(lap < 0.03 && grad < 0.03 && div < 0.03);
+    println!("2D: Laplacian error {lap:.2e}, gradient {grad:.2e}, divergence {div:.2e}");
+    assert!(lap < BAR_EXACT && grad < BAR_EXACT && div < BAR_EXACT);
 }
 
 #[test]
 fn operators_are_exact_enough_in_3d() {
     let (lap, grad, div) = check::<3>(3.1);
-    println!(
-        "3D: Laplacian error {:.3}%, gradient {:.3}%, divergence {:.3}%",
-        100.0 * lap,
-        100.0 * grad,
-        100.0 * div
-    );
-    assert!(lap < 0.03 && grad < 0.03 && div < 0.03);
+    println!("3D: Laplacian error {lap:.2e}, gradient {grad:.2e}, divergence {div:.2e}");
+    assert!(lap < BAR_EXACT && grad < BAR_EXACT && div < BAR_EXACT);
 }
 
 /// The viscous term in its two forms on a lattice interior (η = 1 Pa·s, ρ = 1 kg/m³):
