@@ -144,7 +144,7 @@ fn free_jet_into_water_centreline_decay() {
 /// A nozzle on a rod turning at 20 rpm (the embedded `rotating-nozzle` case, a top view
 /// without gravity): each particle leaves with v along the turned nozzle plus the rod's
 /// velocity ω × r there, then flies straight. From its velocity's angle the emission time
-/// follows, and with it where the particle must be; all must be within one spacing of that.
+/// follows, and with it where the particle must be; all must be within 0.01 spacing of that.
 #[test]
 fn nozzle_on_a_rotating_rod_turns_with_it() {
     let c = case("rotating-nozzle");
@@ -178,9 +178,10 @@ fn nozzle_on_a_rotating_rod_turns_with_it() {
     );
     assert!(count > 300);
     assert!(speed_error < 1e-3, "speed off by {speed_error:.2e}");
+    // Measured 0.001 l0 (2026-12-17); the bar was 1 l0.
     assert!(
-        worst < 1.0,
-        "a particle is {worst:.2} l0 from its straight path"
+        worst < 0.01,
+        "a particle is {worst:.3} l0 from its straight path"
     );
 }
 
