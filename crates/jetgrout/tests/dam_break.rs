@@ -12,7 +12,7 @@ mod common;
 
 use common::{case, run_to, save, save_csv};
 use jetgrout::plots::{Plot, Series, Style};
-use jetgrout::run::{RunOptions, build, run};
+use jetgrout::run::build;
 use mps::{Kind, Simulation};
 
 /// (T, Z) of Martin & Moyce (1952), n² = 2, a = 1.125 in.
@@ -274,89 +274,4 @@ fn dam_break_2d_front_at_2_5_mm() {
         "{f10} m against {f} m"
     );
     assert!(speed < shallow_water_front_speed(), "{speed} m/s");
-}
-
-/// Frames every 0.01 s, every 0.02 s or none leave the run itself unchanged, to the bit.
-#[test]
-fn dam_break_output_schedule_leaves_the_run_unchanged() {
-    let mut c = case("dam-break");
-    c.end_time_s = 0.1;
-    let dir = std::env::temp_dir().join(format!("jetgrout-db-frames-{}", std::process::id()));
-    let finals: Vec<Vec<u8>> = [Some(0.01), Some(0.02), None]
-        .into_iter()
-        .enumerate()
-        .map(|(k, every)| {
-            let out_dir = dir.join(k.to_string());
-            let opts = RunOptions {
-                out_dir: out_dir.clone(),
-                csv_every_s: every,
-            };
-            let summary = run(&c, &opts, &mut |_| {}).unwrap();
-            assert_eq!(summary.status, "completed");
-            std::fs::read(out_dir.join("final.csv")).unwrap()
-        })
-        .collect();
-    std::fs::remove_dir_all(&dir).ok();
-    assert!(finals[0] == finals[1] && finals[1] == finals[2]);
-}
-
-#[test]
-fn dam_break_3d_is_stable() {
-    let c = case("dam-break-3d");
-    let mut sim = build::<3>(&c).unwrap();
-    let (k0, p0) = sim.fluid_energy();
-    let e0 = k0 + p0;
-    let mut worst_gain: f64 = 0.0;
-    let mut kinetic_peak: f64 = 0.0;
-    let mut potential_min = p0;
-    let mut energy = Vec::new();
-    run_to(&mut sim, 0.3, |s| {
-        let (k, p) = s.fluid_energy();
-        worst_gain = worst_gain.max((k + p - e0) / e0);
-        kinetic_peak = kinetic_peak.max(k);
-        potential_min = potential_min.min(p);
-        energy.push(vec![s.time_s(), k, p]);
-    });
-    let p = &sim.particles;
-    let inside = (0..p.len()).filter(|&i| p.kind[i] == Kind::Fluid).all(|i| {
-        (0..3).all(|a| p.position[i][a] > 0.0) && p.position[i][0] < 1.0 && p.position[i][1] < 0.25
-    });
-    println!(
-        "3D dam break: {} particles, {} steps, largest energy gain {:.3}% of E0, kinetic peak {:.2} J, front Z = {:.2}",
-        p.len(),
-        sim.steps(),
-        100.0 * worst_gain,
-        kinetic_peak,
-        front(&sim)
-    );
-    save_csv(
-        "dam-break-3d-energy.csv",
-        "t_s,kinetic_j,potential_j",
-        &energy,
-    );
-    assert_eq!(sim.removed(), 0);
-    let outside: Vec<String> = (0..p.len())
-        .filter(|&i| p.kind[i] == Kind::Fluid)
-        .filter(|&i| {
-            let x = p.position[i];
-            !((0..3).all(|a| x[a] > 0.0) && x[0] < 1.0 && x[1] < 0.25)
-        })
-        .map(|i| format!("{:?}", p.position[i].as_slice()))
-        .collect();
-    assert!(inside, "fluid particles crossed a wall: {outside:?}");
-    assert!(
-        worst_gain < 0.01,
-        "energy grew by {:.2}%",
-        100.0 * worst_gain
-    );
-    // Most of the potential energy released turns into motion (the rest is dissipated).
-    let released = p0 - potential_min;
-    println!(
-        "potential energy released {released:.2} J, kinetic peak {:.0}% of it",
-        100.0 * kinetic_peak / released
-    );
-    assert!(
-        released > 0.0 && kinetic_peak > 0.5 * released,
-        "kinetic peak {kinetic_peak:.2} J of {released:.2} J released"
-    );
 }

@@ -140,36 +140,37 @@ fn run_dim<const D: usize>(
     let started = Instant::now();
     let eps = 1e-12 * case.end_time_s;
     let mut failure = None;
-    // The frames are written at the first step at or after each output time, so that the
-    // output schedule never shortens a step (Simulation::step_towards): the run is the same
-    // with any frames or none.
-    let due = |t: f64, next: &mut f64, every: f64| {
-        let due = t + eps >= *next;
-        while t + eps >= *next {
-            *next += every;
-        }
-        due
-    };
+    // Steps land on output times. That changes the run with the output schedule (the
+    // density-error term's kick grows as a step shrinks, docs/validation.md); frames at the
+    // first step past their time fix it, but moved the default jet case onto a trajectory
+    // that blows up at t = 0.199 s (measured 2026-12-17), so this waits for issue 17's
+    // viscoplastic scheme.
     loop {
         let t = sim.time_s();
-        if due(t, &mut next_vtk, vtk_every) {
+        if t + eps >= next_vtk {
             out.vtk(&sim, tracker.as_ref())?;
+            next_vtk += vtk_every;
         }
         if let Some(every) = csv_every
-            && due(t, &mut next_csv, every)
+            && t + eps >= next_csv
         {
             out.csv(&sim)?;
+            next_csv += every;
         }
         if t + eps >= case.end_time_s {
             break;
+        }
+        let mut target = next_vtk.min(case.end_time_s);
+        if csv_every.is_some() {
+            target = target.min(next_csv);
         }
         // Nozzles switch on and off at step boundaries; the schedule's stages end on them.
         for (n, spec) in sim.nozzles.iter_mut().zip(&case.nozzles) {
             n.active = t >= spec.start_s && t < spec.end_s;
         }
-        let target = case.end_time_s.min(apply_stage(case, &mut sim, t));
+        target = target.min(apply_stage(case, &mut sim, t));
         let n = sim.particles.len() as f64;
-        match sim.step_towards(target) {
+        match sim.step(target - t) {
             Ok(r) => {
                 particle_steps += n;
                 cg_total += r.pressure.iterations as u64;
