@@ -73,8 +73,9 @@ fn newtonian_block_carries_the_analytical_stress_cylinder() {
 
 /// The paper's five soils (kPa values of its Table 4).
 const FIVE_SOILS_PA: [f64; 5] = [25.8e3, 39.5e3, 61.55e3, 100e3, 366.19e3];
-/// The fitted yield value against the guideline's qu/2 (measured: see docs/verification-uct.md).
-const BAR_FITTED_YIELD_VALUE: f64 = 0.10;
+/// The fitted yield value against the guideline's qu/2: measured 3.8–6.7 % below it for the
+/// five soils (2026-12-17, docs/verification-uct.md), bar 8 %.
+const BAR_FITTED_YIELD_VALUE: f64 = 0.08;
 
 /// One soil's test with the guideline's parameters: target qu, peak stress, strain at peak,
 /// and the curve as (strain, stress) pairs.
