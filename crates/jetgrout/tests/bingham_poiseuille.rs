@@ -113,3 +113,73 @@ fn bingham_poiseuille_profile_and_plug_match_the_analytical_solution() {
         100.0 * plug_error
     );
 }
+
+/// A Bingham film 40 mm deep on an incline (periodic along the slope, gravity tilted so that
+/// the basal stress is 1.5 τy), on the scheme its materials get. With the yield surface at
+/// y0 = h − τy/(ρ g_x) the steady plug moves at u_p = ρ g_x y0²/(2ηp) (the film form of
+/// the Poiseuille solution above). Checked: the mean speed of the top layer over 1–3 s
+/// within 10 % of u_p.
+#[test]
+#[ignore = "fails: mean 0.64 u_p over 1-3 s; it flows at 0.85-1.35 u_p to 2 s, then locks (0.05 u_p at 3 s): the pressure pushing sideways on a disordered arrangement acts as a friction; 20 s; see docs/validation.md"]
+fn bingham_film_on_an_incline_flows_at_the_plug_speed() {
+    let text = r#"
+name = "bingham-film"
+dimension = 2
+spacing = "5 mm"
+end_time = "3 s"
+gravity = ["1.25 m/s2", "-9.81 m/s2"]
+[domain]
+min = [0, "-0.03 m"]
+max = ["0.1 m", "0.1 m"]
+periodic = [true, false]
+[time]
+max_step = "1 ms"
+[materials.mud]
+density = 1500
+yield_stress = "50 Pa"
+plastic_viscosity = "10 Pa s"
+critical_shear_rate = "0.001 1/s"
+[materials.floor]
+density = 1500
+[[region]]
+kind = "wall"
+material = "floor"
+min = [0, "-0.03 m"]
+max = ["0.1 m", 0]
+[[region]]
+kind = "fluid"
+material = "mud"
+min = [0, 0]
+max = ["0.1 m", "0.04 m"]
+"#;
+    let c = jetgrout::model::Case::from_toml(text, "bingham-film").unwrap();
+    let mut sim = build::<2>(&c).unwrap();
+    let (rho, gx, tau, eta, h) = (1500.0, 1.25, 50.0, 10.0, 0.04);
+    let y0 = h - tau / (rho * gx);
+    let plug = rho * gx * y0 * y0 / (2.0 * eta);
+    let (mut sum, mut n, mut history) = (0.0, 0.0, Vec::new());
+    run_to(&mut sim, c.end_time_s, |s| {
+        let p = &s.particles;
+        let top: Vec<f64> = (0..p.len())
+            .filter(|&i| p.kind[i] == mps::Kind::Fluid && p.position[i][1] > h - 0.005)
+            .map(|i| p.velocity[i][0])
+            .collect();
+        let u = top.iter().sum::<f64>() / top.len() as f64;
+        history.push(vec![s.time_s(), u, plug]);
+        if s.time_s() > 1.0 {
+            sum += u;
+            n += 1.0;
+        }
+    });
+    save_csv(
+        "bingham-film-speed.csv",
+        "t_s,top_speed_m_per_s,plug_m_per_s",
+        &history,
+    );
+    let mean = sum / n;
+    println!("Bingham film: mean top speed over 1-3 s {mean:.5} m/s, plug {plug:.5} m/s");
+    assert!(
+        (mean / plug - 1.0).abs() < 0.1,
+        "mean {mean} m/s, plug {plug} m/s"
+    );
+}
