@@ -8,9 +8,9 @@
 //!   critical height of a vertical cut, Hc ≈ 3.8 τy/(ρg) (Taylor 1948; 3.83 c/γ for a
 //!   vertical cut in φ = 0 soil), is 7.3 m for 30 kPa and 0.12 m for 500 Pa.
 
-mod common;
+use crate::common;
 
-use common::{save, save_csv};
+use crate::common::{save, save_csv};
 use jetgrout::model::Case;
 use jetgrout::plots::{Plot, Series, Style};
 use jetgrout::run::build;

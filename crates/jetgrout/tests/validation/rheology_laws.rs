@@ -3,9 +3,7 @@
 //! the Bingham line τy + ηp γ̇, with ε, γ̇c and the rigid viscosity computed here from Cy
 //! (Eqs. 8–10). The numbers for Table 2 are also unit tests in `crates/mps/src/rheology.rs`.
 
-mod common;
-
-use common::{save, save_csv};
+use crate::common::{save, save_csv};
 use jetgrout::library;
 use jetgrout::plots::{Plot, Series, Style};
 use mps::Rheology;

@@ -8,9 +8,7 @@
 //! are the experimental points of Koshizuka & Oka's figure).
 //! 3D: the Koshizuka geometry extruded; stable, no particle lost, energy never created.
 
-mod common;
-
-use common::{case, run_to, save, save_csv};
+use crate::common::{case, run_to, save, save_csv};
 use jetgrout::plots::{Plot, Series, Style};
 use jetgrout::run::build;
 use mps::{Kind, Simulation};

@@ -6,9 +6,7 @@
 //! matches the layered ρ g h within 5 % below the first two layers, and the layers stay in
 //! order.
 
-mod common;
-
-use common::{case, run_to, save_against_reference, save_csv};
+use crate::common::{case, run_to, save_against_reference, save_csv};
 use jetgrout::run::build;
 use mps::Kind;
 

@@ -3,9 +3,7 @@
 //! The pressure of a projection method swings from step to step, so the inside pressure is
 //! the mean over the steps of the second half of the run.
 
-mod common;
-
-use common::{case, run_to, save, save_csv};
+use crate::common::{case, run_to, save, save_csv};
 use jetgrout::plots::{Plot, Series, Style};
 use jetgrout::run::build;
 use mps::{Kind, Simulation, Vect};

@@ -3,9 +3,7 @@
 //! References: the analytical stress of a homogeneous incompressible compression, 4ηε̇ in
 //! plane strain and 3ηε̇ for a cylinder; the paper's Tables 3 and 4 and its five soils.
 
-mod common;
-
-use common::{save, save_csv};
+use crate::common::{save, save_csv};
 use jetgrout::fit::{self, SweepParameter};
 use jetgrout::guideline::{self, SoilParameters};
 use jetgrout::plots::{Plot, Series, Style};

@@ -2,9 +2,7 @@
 //! `jet-in-air` case) must keep the nozzle's mass flux ρQ and momentum flux ρQv and follow
 //! the ballistic arc y = y0 − g x²/(2v²) of its particles.
 
-mod common;
-
-use common::{case, run_to, save_csv};
+use crate::common::{case, run_to, save_csv};
 use jetgrout::run::{RunOptions, apply_stage, build, run};
 use jetgrout::soilcrete::{Column, Estimate};
 use jetgrout::uct::guideline_soil;

@@ -1,6 +1,6 @@
 //! Helpers shared by the validation tests: embedded cases, running to a time, figure output.
 
-#![allow(dead_code)] // each test file uses a subset
+#![allow(dead_code)] // each subject uses a subset
 
 use jetgrout::cases;
 use jetgrout::model::Case;

@@ -5,9 +5,7 @@
 //! (e.g. Bird, Dai & Yarusso 1983, Rev. Chem. Eng. 1, 1–70).
 //! Checked: the profile within 5 % of the plug velocity, and the plug width within 5 %.
 
-mod common;
-
-use common::{case, channel_layers, run_to, save_against_reference, save_csv};
+use crate::common::{case, channel_layers, run_to, save_against_reference, save_csv};
 use jetgrout::run::build;
 use mps::Rheology;
 

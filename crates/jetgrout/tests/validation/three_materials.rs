@@ -2,9 +2,7 @@
 //! tank, layered by density at rest. Checked: the run is stable (no particle lost, no
 //! blow-up), the rigid ground does not move, and the layers keep their order.
 
-mod common;
-
-use common::{case, run_to};
+use crate::common::{case, run_to};
 use jetgrout::run::build;
 use mps::Kind;
 

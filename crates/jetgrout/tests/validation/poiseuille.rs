@@ -1,9 +1,7 @@
 //! Validation 4: plane Poiseuille flow in a periodic channel driven by a body force. The
 //! steady profile u(y) = g y (H − y)/(2ν) is matched within 5% of its peak.
 
-mod common;
-
-use common::{case, channel_layers, run_to, save_against_reference, save_csv};
+use crate::common::{case, channel_layers, run_to, save_against_reference, save_csv};
 use jetgrout::run::build;
 
 #[test]
