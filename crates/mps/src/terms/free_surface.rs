@@ -57,3 +57,39 @@ impl FreeSurface {
             });
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::terms::fixture::{L0, at, lattice};
+    use crate::vector::Vect;
+
+    /// In a 9 × 9 block the centre has the lattice's n0 and is inside; the edge rows fall
+    /// below β n0 and are on the surface. The corners of the next ring lack 2 of their 12
+    /// neighbours, which the neighbour-count criterion (0.85) flags and β alone does not.
+    /// Both particles of a lone pair are on the surface.
+    #[test]
+    fn the_edges_of_a_block_are_free_surface_and_its_centre_is_not() {
+        for neighbour_ratio in [0.85, 0.0] {
+            let (lat, mut p) = lattice::<2>(4, |_| Some(Kind::Fluid));
+            let ctx = lat.ctx(1e-3);
+            let criterion = FreeSurface {
+                neighbour_ratio,
+                ..Default::default()
+            };
+            criterion.detect(&ctx, &mut p);
+            let centre = at(&p, Vect::<2>::zeros());
+            assert!((p.number_density[centre] / ctx.kernel.n0 - 1.0).abs() < 1e-12);
+            for i in 0..p.len() {
+                let x = p.position[i].abs() / L0;
+                let edge = x.max() > 3.5;
+                let corner = x.min() > 2.5 && neighbour_ratio > 0.0;
+                assert_eq!(p.free_surface[i], edge || corner, "{:?}", p.position[i]);
+            }
+        }
+        let (lat, mut pair) =
+            lattice::<2>(1, |x| (x[1] == 0.0 && x[0] >= 0.0).then_some(Kind::Fluid));
+        FreeSurface::default().detect(&lat.ctx(1e-3), &mut pair);
+        assert!(pair.free_surface.iter().all(|&s| s));
+    }
+}

@@ -23,3 +23,35 @@ impl<const D: usize> ExplicitTerm<D> for Gravity<D> {
         });
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::terms::fixture::{L0, lattice};
+
+    /// Fluid particles take the body acceleration; wall particles take none.
+    #[test]
+    fn gravity_accelerates_the_fluid_only() {
+        let (lat, p) = lattice::<2>(2, |x| {
+            Some(if x[1] < -0.5 * L0 {
+                Kind::Wall
+            } else {
+                Kind::Fluid
+            })
+        });
+        let g = Vect::<2>::new(0.5, -9.81);
+        let mut acc = vec![Vect::<2>::zeros(); p.len()];
+        Gravity {
+            acceleration_m_per_s2: g,
+        }
+        .accelerate(&lat.ctx(1e-3), &p, &mut acc);
+        for (i, a) in acc.iter().enumerate() {
+            let expected = if p.kind[i] == Kind::Fluid {
+                g
+            } else {
+                Vect::zeros()
+            };
+            assert_eq!(*a, expected, "particle {i}");
+        }
+    }
+}

@@ -118,3 +118,83 @@ pub(crate) fn gather_body_loads<const D: usize, F, G>(
             );
         });
 }
+
+/// A small lattice for the terms' unit tests: particles on the points within `k` spacings
+/// of the origin (per axis), and what a [`Context`] borrows.
+#[cfg(test)]
+pub(crate) mod fixture {
+    use super::Context;
+    use crate::domain::Domain;
+    use crate::kernel::Kernel;
+    use crate::material::Material;
+    use crate::neighbours::Neighbours;
+    use crate::particles::{Kind, Particles};
+    use crate::vector::Vect;
+
+    pub const L0: f64 = 0.01;
+    pub const DENSITY: f64 = 1000.0;
+
+    pub struct Lattice<const D: usize> {
+        domain: Domain<D>,
+        kernel: Kernel,
+        materials: Vec<Material>,
+        neighbours: Neighbours<D>,
+    }
+
+    /// The lattice points within `k` spacings of the origin, as `kind(x)` places them
+    /// (`None`: no particle), all of one Newtonian material of 1e-3 Pa·s.
+    pub fn lattice<const D: usize>(
+        k: i64,
+        kind: impl Fn(&Vect<D>) -> Option<Kind>,
+    ) -> (Lattice<D>, Particles<D>) {
+        let mut p = Particles::<D>::default();
+        for c in 0..(2 * k + 1).pow(D as u32) {
+            let mut x = Vect::<D>::zeros();
+            let mut rest = c;
+            for a in 0..D {
+                x[a] = ((rest % (2 * k + 1)) - k) as f64 * L0;
+                rest /= 2 * k + 1;
+            }
+            if let Some(kind) = kind(&x) {
+                p.push(kind, 0, x);
+            }
+        }
+        let extent = Vect::<D>::repeat((k + 4) as f64 * L0);
+        let kernel = Kernel::new(D, L0, 2.1, 3.1);
+        let neighbours = Neighbours::new(kernel.re_max(), 0.0);
+        let mut lattice = Lattice {
+            domain: Domain::new(-extent, extent),
+            kernel,
+            materials: vec![Material::newtonian("liquid", DENSITY, 1e-3)],
+            neighbours,
+        };
+        lattice.refresh(&p);
+        (lattice, p)
+    }
+
+    impl<const D: usize> Lattice<D> {
+        /// Rebuilds the neighbour list after particles moved.
+        pub fn refresh(&mut self, p: &Particles<D>) {
+            self.neighbours = Neighbours::new(self.kernel.re_max(), 0.0);
+            self.neighbours.ensure(&self.domain, &p.position, &p.kind);
+        }
+
+        pub fn ctx(&self, dt: f64) -> Context<'_, D> {
+            Context {
+                domain: &self.domain,
+                kernel: &self.kernel,
+                materials: &self.materials,
+                neighbours: &self.neighbours,
+                dt,
+                gravity_m_per_s2: Vect::<D>::zeros(),
+            }
+        }
+    }
+
+    /// The index of the particle at `x` (to 1e-9 l0).
+    pub fn at<const D: usize>(p: &Particles<D>, x: Vect<D>) -> usize {
+        (0..p.len())
+            .find(|&i| (p.position[i] - x).norm() < 1e-9 * L0)
+            .expect("a particle there")
+    }
+}

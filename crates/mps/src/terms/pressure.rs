@@ -553,3 +553,45 @@ impl PressureSolver {
             .for_each(|(i, a)| *a += kick(i));
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::terms::fixture::{DENSITY, L0, lattice};
+
+    /// The pressure correction of a linear field p = p0 + a·x on a full 11 × 11 lattice
+    /// changes the velocity of every particle with a full neighbourhood by exactly
+    /// −Δt a/ρ, with either gradient.
+    #[test]
+    fn the_correction_of_a_linear_pressure_is_its_exact_gradient() {
+        let a = Vect::<2>::new(500.0, -200.0);
+        for gradient in [
+            PressureGradient::MinimumPressure,
+            PressureGradient::Corrected,
+        ] {
+            let (lat, mut p) = lattice::<2>(5, |_| Some(Kind::Fluid));
+            for i in 0..p.len() {
+                p.pressure[i] = 1000.0 + a.dot(&p.position[i]);
+            }
+            let solver = PressureSolver::new(
+                PressureSettings {
+                    gradient,
+                    ..Default::default()
+                },
+                ViscousForm::Laplacian,
+            );
+            let dt = 1e-3;
+            solver.correct(&lat.ctx(dt), &mut p, &mut Vec::new());
+            let expected = -a * (dt / DENSITY);
+            let mut checked = 0;
+            for i in 0..p.len() {
+                if p.position[i].abs().max() < 2.9 * L0 {
+                    let error = (p.velocity[i] - expected).norm() / expected.norm();
+                    assert!(error < 1e-10, "{gradient:?}: error {error} at {i}");
+                    checked += 1;
+                }
+            }
+            assert_eq!(checked, 25);
+        }
+    }
+}

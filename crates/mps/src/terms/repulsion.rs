@@ -72,3 +72,33 @@ impl<const D: usize> Correction<D> for PairRepulsion {
         0
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::terms::fixture::{DENSITY, L0, lattice};
+
+    /// A pair 0.8 l0 apart at 100 Pa each is pushed apart by (Δt/ρ) λ (p_i + p_j) χ /r with
+    /// χ = √(l0/r − 1) = 0.5, equal and opposite; at l0 apart nothing happens.
+    #[test]
+    fn a_close_pair_is_pushed_apart_and_a_lattice_pair_is_not() {
+        let run = |gap: f64| {
+            let (mut lat, mut p) =
+                lattice::<2>(1, |x| (x[1] == 0.0 && x[0] <= 0.0).then_some(Kind::Fluid));
+            p.position[1][0] = p.position[0][0] + gap * L0;
+            p.pressure.fill(100.0);
+            lat.refresh(&p);
+            PairRepulsion { coefficient: 0.05 }.apply(&lat.ctx(1e-4), &mut p, &mut Vec::new());
+            (p.velocity[0], p.velocity[1])
+        };
+        let (u0, u1) = run(0.8);
+        let expected = 1e-4 / DENSITY * 0.05 * 200.0 * 0.5 / (0.8 * L0);
+        assert!(
+            (u0[0] / -expected - 1.0).abs() < 1e-12,
+            "{u0:?}, expected {expected}"
+        );
+        assert!((u0 + u1).norm() < 1e-15 && u0[1] == 0.0);
+        let (u0, u1) = run(1.0);
+        assert_eq!((u0, u1), (Vect::zeros(), Vect::zeros()));
+    }
+}

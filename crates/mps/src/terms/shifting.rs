@@ -86,3 +86,33 @@ impl<const D: usize> Correction<D> for Shifting {
         0
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::terms::fixture::{L0, at, lattice};
+    use crate::terms::free_surface::FreeSurface;
+
+    /// In a 13 × 13 lattice with its centre particle moved 0.1 l0 along x, shifting moves it
+    /// back along −x by at most 0.05 l0, and leaves a particle whose neighbourhood is a full
+    /// lattice where it is.
+    #[test]
+    fn a_displaced_particle_is_shifted_back_and_a_regular_one_stays() {
+        let (mut lat, mut p) = lattice::<2>(6, |_| Some(Kind::Fluid));
+        let centre = at(&p, Vect::<2>::zeros());
+        let far = at(&p, Vect::<2>::new(-3.0 * L0, 0.0));
+        p.position[centre][0] = 0.1 * L0;
+        lat.refresh(&p);
+        let ctx = lat.ctx(1e-3);
+        FreeSurface::default().detect(&ctx, &mut p);
+        let before = p.position.clone();
+        Shifting { coefficient: 0.005 }.apply(&ctx, &mut p, &mut Vec::new());
+        let moved = p.position[centre] - before[centre];
+        assert!(
+            moved[0] < 0.0 && moved[0] >= -0.05 * L0 - 1e-18,
+            "{moved:?}"
+        );
+        assert!(moved[1].abs() < 1e-18);
+        assert!((p.position[far] - before[far]).norm() < 1e-15 * L0);
+    }
+}
