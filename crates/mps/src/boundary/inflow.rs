@@ -85,3 +85,59 @@ pub(crate) fn emit<const D: usize>(
     }
     particles.len() - before
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn nozzle(flow: f64) -> Nozzle<2> {
+        Nozzle {
+            material: 0,
+            body: None,
+            position_m: Vect::<2>::zeros(),
+            direction: Vect::<2>::new(1.0, 0.0),
+            speed_m_per_s: 10.0,
+            flow_m3_per_s: flow,
+            across: 1,
+            pending_m3: 0.0,
+            impulse_n_s: 0.0,
+            lost_m3: 0.0,
+            active: true,
+        }
+    }
+
+    /// A sub-particle nozzle (Q = 0.1 l0 v) emits one particle each time Q t reaches l0²,
+    /// at the jet speed, with fresh ids; into a particle in its way it emits nothing and
+    /// gives that particle the momentum the jet delivered, never more.
+    #[test]
+    fn a_nozzle_emits_its_volume_at_the_jet_speed_and_drives_what_is_in_the_way() {
+        let (l0, dt) = (0.01, 1e-3);
+        let materials = [Material::newtonian("water", 1000.0, 1e-3)];
+        let mut n = [nozzle(0.1 * l0 * 10.0)];
+        let mut p = Particles::<2>::default();
+        let mut next_id = 7;
+        let mut emitted = 0;
+        for _ in 0..100 {
+            emitted += emit(&mut n, &[], &materials, l0, &mut p, &mut next_id, dt);
+            p.position.iter_mut().for_each(|x| x[0] += 10.0 * dt);
+        }
+        // 100 steps deliver Q t = 1e-3 m² = 10 particles of l0².
+        assert_eq!(emitted, 10);
+        assert_eq!(p.id, (7..17).collect::<Vec<u32>>());
+        assert!(p.velocity.iter().all(|u| *u == Vect::<2>::new(10.0, 0.0)));
+        let mut blocked = Particles::<2>::default();
+        blocked.push(Kind::Fluid, 0, Vect::<2>::new(0.2 * l0, 0.0));
+        let mut n = [nozzle(0.1 * l0 * 10.0)];
+        let mut momentum = 0.0;
+        for _ in 0..20 {
+            assert_eq!(
+                emit(&mut n, &[], &materials, l0, &mut blocked, &mut next_id, dt),
+                0
+            );
+            momentum += 1000.0 * n[0].flow_m3_per_s * 10.0 * dt;
+            let given = 1000.0 * l0 * l0 * blocked.velocity[0][0];
+            assert!(given <= momentum * (1.0 + 1e-12), "{given} > {momentum}");
+        }
+        assert!((blocked.velocity[0][0] - 10.0).abs() < 1e-12);
+    }
+}

@@ -64,3 +64,58 @@ pub(crate) fn advance<const D: usize>(
         b.centre_m = c;
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::FRAC_PI_2;
+
+    /// A body turning at ω and moving at V gives its particles V + ω × r; a quarter turn
+    /// carries its particle, its nozzle's position and direction, and its outlet with it,
+    /// while a fluid particle moves by u dt.
+    #[test]
+    fn a_turning_body_carries_its_particles_nozzles_and_outlets() {
+        let mut rod = Body::new("rod", Vect::<2>::zeros());
+        rod.angular_velocity_rad_per_s = FRAC_PI_2;
+        rod.velocity_m_per_s = Vect::<2>::new(0.0, 0.5);
+        let mut bodies = [rod];
+        let mut p = Particles::<2>::default();
+        p.push(Kind::Wall, 0, Vect::<2>::new(0.1, 0.0));
+        p.body[0] = 0;
+        p.push(Kind::Fluid, 0, Vect::<2>::new(1.0, 1.0));
+        p.velocity[1] = Vect::<2>::new(0.2, 0.0);
+        set_body_velocities(&bodies, &mut p);
+        assert!((p.velocity[0] - Vect::<2>::new(0.0, 0.5 + 0.1 * FRAC_PI_2)).norm() < 1e-15);
+        assert_eq!(p.velocity[1], Vect::<2>::new(0.2, 0.0));
+        let mut nozzles = [Nozzle {
+            material: 0,
+            body: Some(0),
+            position_m: Vect::<2>::new(0.1, 0.0),
+            direction: Vect::<2>::new(1.0, 0.0),
+            speed_m_per_s: 1.0,
+            flow_m3_per_s: 0.0,
+            across: 1,
+            pending_m3: 0.0,
+            impulse_n_s: 0.0,
+            lost_m3: 0.0,
+            active: true,
+        }];
+        let ball = crate::geometry::Shape::Ball {
+            centre: Vect::<2>::zeros(),
+            radius: 0.05,
+        };
+        let mut outlets = [Outlet::new(ball, Some(0))];
+        advance(&mut bodies, &mut nozzles, &mut outlets, &mut p, 1.0);
+        let expected = Vect::<2>::new(0.0, 0.1 + 0.5);
+        assert!(
+            (p.position[0] - expected).norm() < 1e-12,
+            "{:?}",
+            p.position[0]
+        );
+        assert!((nozzles[0].position_m - expected).norm() < 1e-12);
+        assert!((nozzles[0].direction - Vect::<2>::new(0.0, 1.0)).norm() < 1e-12);
+        assert!((bodies[0].centre_m - Vect::<2>::new(0.0, 0.5)).norm() < 1e-15);
+        assert!(outlets[0].shape.contains(&Vect::<2>::new(0.0, 0.5), 0.0));
+        assert!((p.position[1] - Vect::<2>::new(1.2, 1.0)).norm() < 1e-15);
+    }
+}

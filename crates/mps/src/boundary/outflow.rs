@@ -62,3 +62,40 @@ pub(crate) fn remove_escaped<const D: usize>(
         out_of_domain,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Shape;
+    use crate::vector::Vect;
+
+    /// Fluid outside the domain and fluid inside an outlet go, each counted where it went;
+    /// a wall particle in the outlet and fluid elsewhere stay; a periodic axis wraps.
+    #[test]
+    fn escaped_fluid_is_removed_and_counted() {
+        let mut domain = Domain::<2>::new(Vect::<2>::new(-1.0, -1.0), Vect::<2>::new(1.0, 1.0));
+        domain.periodic[0] = true;
+        let ball = Shape::Ball {
+            centre: Vect::<2>::new(0.5, 0.5),
+            radius: 0.1,
+        };
+        let mut outlets = [Outlet::new(ball, None)];
+        let mut p = Particles::<2>::default();
+        p.push(Kind::Fluid, 1, Vect::<2>::new(0.0, 1.5)); // above the domain
+        p.push(Kind::Fluid, 1, Vect::<2>::new(0.5, 0.55)); // in the outlet
+        p.push(Kind::Wall, 0, Vect::<2>::new(0.45, 0.5)); // a wall in the outlet
+        p.push(Kind::Fluid, 0, Vect::<2>::new(1.25, 0.0)); // across the periodic axis
+        p.push(Kind::Fluid, 0, Vect::<2>::new(-0.5, -0.5));
+        let removed = remove_escaped(&domain, &mut outlets, &mut p);
+        assert_eq!(
+            removed,
+            Removed {
+                total: 2,
+                out_of_domain: 1
+            }
+        );
+        assert_eq!(outlets[0].removed, vec![0, 1]);
+        assert_eq!(p.id, vec![2, 3, 4]);
+        assert!((p.position[1] - Vect::<2>::new(-0.75, 0.0)).norm() < 1e-12);
+    }
+}
