@@ -140,11 +140,9 @@ fn run_dim<const D: usize>(
     let started = Instant::now();
     let eps = 1e-12 * case.end_time_s;
     let mut failure = None;
-    // Steps land on output times. That changes the run with the output schedule (the
-    // density-error term's kick grows as a step shrinks, docs/validation.md); frames at the
-    // first step past their time fix it, but moved the default jet case onto a trajectory
-    // that blows up at t = 0.199 s (measured 2026-12-17), so this waits for issue 17's
-    // viscoplastic scheme.
+    // Steps land on output times, so the output schedule changes the run; writing frames
+    // at the first step past their time instead waits for a stable viscoplastic scheme
+    // (docs/validation.md, dam break).
     loop {
         let t = sim.time_s();
         if t + eps >= next_vtk {

@@ -143,19 +143,16 @@ impl<const D: usize> Correction<D> for Collision {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::terms::fixture::{L0, lattice};
+    use crate::terms::fixture::pair;
 
     /// Two equal particles 0.4 l0 apart closing at 2 m/s leave at 2e m/s (e = 0.2), with
     /// their momentum kept; a pair that separates, or one farther than 0.5 l0, is left alone.
     #[test]
     fn a_closing_pair_bounces_with_the_restitution_and_keeps_its_momentum() {
         let run = |gap: f64, speed: f64| {
-            let (mut lat, mut p) =
-                lattice::<2>(1, |x| (x[1] == 0.0 && x[0] <= 0.0).then_some(Kind::Fluid));
-            p.position[1][0] = p.position[0][0] + gap * L0;
+            let (lat, mut p) = pair::<2>(gap);
             p.velocity[0][0] = speed;
             p.velocity[1][0] = -speed;
-            lat.refresh(&p);
             let hits = Collision::default().apply(&lat.ctx(1e-4), &mut p, &mut Vec::new());
             (hits, p.velocity[0][0], p.velocity[1][0])
         };

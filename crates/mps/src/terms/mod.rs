@@ -191,6 +191,17 @@ pub(crate) mod fixture {
         }
     }
 
+    /// Two fluid particles on the x axis, `gap` spacings apart: particle 0 at −l0, particle 1
+    /// to its right.
+    pub fn pair<const D: usize>(gap: f64) -> (Lattice<D>, Particles<D>) {
+        let (mut lat, mut p) = lattice::<D>(1, |x| {
+            (x.iter().skip(1).all(|&c| c == 0.0) && x[0] <= 0.0).then_some(Kind::Fluid)
+        });
+        p.position[1][0] = p.position[0][0] + gap * L0;
+        lat.refresh(&p);
+        (lat, p)
+    }
+
     /// The index of the particle at `x` (to 1e-9 l0).
     pub fn at<const D: usize>(p: &Particles<D>, x: Vect<D>) -> usize {
         (0..p.len())

@@ -76,18 +76,15 @@ impl<const D: usize> Correction<D> for PairRepulsion {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::terms::fixture::{DENSITY, L0, lattice};
+    use crate::terms::fixture::{DENSITY, L0, pair};
 
     /// A pair 0.8 l0 apart at 100 Pa each is pushed apart by (Δt/ρ) λ (p_i + p_j) χ /r with
     /// χ = √(l0/r − 1) = 0.5, equal and opposite; at l0 apart nothing happens.
     #[test]
     fn a_close_pair_is_pushed_apart_and_a_lattice_pair_is_not() {
         let run = |gap: f64| {
-            let (mut lat, mut p) =
-                lattice::<2>(1, |x| (x[1] == 0.0 && x[0] <= 0.0).then_some(Kind::Fluid));
-            p.position[1][0] = p.position[0][0] + gap * L0;
+            let (lat, mut p) = pair::<2>(gap);
             p.pressure.fill(100.0);
-            lat.refresh(&p);
             PairRepulsion { coefficient: 0.05 }.apply(&lat.ctx(1e-4), &mut p, &mut Vec::new());
             (p.velocity[0], p.velocity[1])
         };

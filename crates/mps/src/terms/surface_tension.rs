@@ -219,43 +219,14 @@ fn curvature<const D: usize>(ctx: &Context<D>, p: &Particles<D>, i: usize) -> Op
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::domain::Domain;
-    use crate::kernel::Kernel;
-    use crate::material::Material;
-    use crate::neighbours::Neighbours;
+    use crate::terms::fixture::{L0, lattice};
     use crate::terms::free_surface::FreeSurface;
-
-    const L0: f64 = 0.01;
 
     /// (position, κ) of the surface particles of the lattice points within `k` spacings of
     /// the origin (per axis) for which `inside` holds.
     fn surface<const D: usize>(k: i64, inside: impl Fn(&Vect<D>) -> bool) -> Vec<(Vect<D>, f64)> {
-        let kernel = Kernel::new(D, L0, 2.1, 3.1);
-        let mut p = Particles::<D>::default();
-        for c in 0..(2 * k + 1).pow(D as u32) {
-            let mut x = Vect::<D>::zeros();
-            let mut rest = c;
-            for a in 0..D {
-                x[a] = ((rest % (2 * k + 1)) - k) as f64 * L0;
-                rest /= 2 * k + 1;
-            }
-            if inside(&x) {
-                p.push(Kind::Fluid, 0, x);
-            }
-        }
-        let extent = Vect::<D>::repeat((k + 4) as f64 * L0);
-        let domain = Domain::new(-extent, extent);
-        let mut neighbours = Neighbours::new(kernel.re_max(), 0.0);
-        neighbours.ensure(&domain, &p.position, &p.kind);
-        let materials = [Material::newtonian("liquid", 1000.0, 1e-3)];
-        let ctx = Context {
-            domain: &domain,
-            kernel: &kernel,
-            materials: &materials,
-            neighbours: &neighbours,
-            dt: 1e-3,
-            gravity_m_per_s2: Vect::<D>::zeros(),
-        };
+        let (lat, mut p) = lattice::<D>(k, |x| inside(x).then_some(Kind::Fluid));
+        let ctx = lat.ctx(1e-3);
         FreeSurface::default().detect(&ctx, &mut p);
         (0..p.len())
             .filter(|&i| p.free_surface[i])
