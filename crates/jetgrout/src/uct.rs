@@ -20,8 +20,9 @@
 //! carries 2τy + 3ηp ε̇ ≈ qu. The two branches meet at ε̇ = γ̇c/1.5.
 
 use crate::guideline::SoilParameters;
+use crate::model::Scheme;
 use mps::geometry::{self, Region, Role, Shape};
-use mps::terms::pressure::{PressureGradient, WallPressure};
+use mps::terms::pressure::PressureGradient;
 use mps::terms::viscosity::ViscousForm;
 use mps::{
     Body, Config, Domain, Kind, Material, NO_BODY, Rheology, ShearRateInvariant, Simulation,
@@ -262,21 +263,16 @@ fn build<const D: usize>(
     config.domain = domain;
     config.max_time_step_s = s.strain_per_step / s.strain_rate_per_s;
     config.shear_rate_invariant = s.invariant;
-    config.viscous_form = s.viscous_form;
+    // The creeping-flow scheme, through the same mapping as every case run. With the
+    // Laplacian viscous term (an option of the test) the surface pressure is the viscous
+    // normal stress, which the minimum-pressure gradient carries (docs/verification-uct.md).
+    crate::run::configure(&Scheme::CreepingFlow.numerics(), l0, &mut config);
+    if s.viscous_form == ViscousForm::Laplacian {
+        config.viscous_form = ViscousForm::Laplacian;
+        config.pressure.gradient = PressureGradient::MinimumPressure;
+    }
     // Slow creep: the last solve's velocities are the better start (docs/performance.md).
     config.viscous_warm_start = true;
-    // Viscous stresses, not inertia, set the pressure here (see the pressure module), and the
-    // platens' pressures follow the specimen's.
-    // The stress form carries the viscous traction at the surface and the platens itself, so
-    // the surface pressure is 0 and the gradient is the corrected one (docs/verification-uct.md:
-    // a Newtonian block then converges to 3ηε̇ and 4ηε̇ as l0 → 0).
-    config.pressure.incremental = true;
-    config.pressure.gradient = if s.viscous_form == ViscousForm::Laplacian {
-        PressureGradient::MinimumPressure
-    } else {
-        PressureGradient::Corrected
-    };
-    config.pressure.wall_pressure = WallPressure::Extrapolated;
     config.viscosity = mps::simulation::ViscosityScheme::Implicit(mps::solve::SolverSettings {
         relative_tolerance: 1e-8,
         max_iterations: 20_000,

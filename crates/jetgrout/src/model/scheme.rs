@@ -17,15 +17,25 @@ pub enum Scheme {
     /// which the viscoplastic cases were written against; not yet one validated scheme
     /// for yield-stress materials.
     MixedSource,
+    /// Slow, viscous-dominated flow of very viscous and yield-stress materials (the
+    /// compression test, ground at rest): the rotational incremental pressure scheme, the
+    /// stress form of the viscous term, the corrected gradient and wall pressures
+    /// extrapolated from the fluid (docs/verification-uct.md). It carries the viscous stress
+    /// (a Newtonian block 1.03 and 1.07 of 4ηε̇ and 3ηε̇) and slumps a Bingham block at
+    /// ηp = 10 Pa·s to 0.191 m against lubrication theory's 0.192 m, but an inertial Bingham
+    /// block (ηp = 1 Pa·s) blows up on it at 0.1 s (docs/validation.md), so it is named, not
+    /// chosen from the materials.
+    CreepingFlow,
 }
 
 impl Scheme {
-    pub const NAMES: [&'static str; 2] = ["free-surface", "mixed-source"];
+    pub const NAMES: [&'static str; 3] = ["free-surface", "mixed-source", "creeping-flow"];
 
     pub fn from_name(name: &str) -> Option<Self> {
         match name {
             "free-surface" => Some(Self::FreeSurface),
             "mixed-source" => Some(Self::MixedSource),
+            "creeping-flow" => Some(Self::CreepingFlow),
             _ => None,
         }
     }
@@ -56,6 +66,16 @@ impl Scheme {
                 ..base
             },
             Self::MixedSource => base,
+            Self::CreepingFlow => Numerics {
+                incremental_pressure: true,
+                stress_viscosity: true,
+                corrected_gradient: true,
+                extrapolated_wall_pressure: true,
+                // The compression test was validated at this blend, and its qu moves with
+                // it (docs/architecture.md, what each scheme sets).
+                source_blend: 0.01,
+                ..base
+            },
         }
     }
 }
@@ -91,5 +111,8 @@ mod tests {
         let n = Scheme::FreeSurface.numerics();
         assert!(n.number_density_source && n.surface_neighbour_ratio == 0.0);
         assert_eq!(Scheme::MixedSource.numerics(), Numerics::default());
+        let c = Scheme::CreepingFlow.numerics();
+        assert!(c.incremental_pressure && c.stress_viscosity);
+        assert!(c.corrected_gradient && c.extrapolated_wall_pressure);
     }
 }

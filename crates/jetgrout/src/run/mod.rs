@@ -2,9 +2,11 @@
 //! `vtk/` (VTU frames + `particles.pvd`), `frames/` (CSV frames + `times.csv`), `final.csv`
 //! and `summary.json`.
 
+mod numerics;
 mod outputs;
 mod setup;
 
+pub use numerics::configure;
 pub use setup::{apply_stage, build};
 
 use crate::model::{Case, Scheme};

@@ -5,12 +5,7 @@ use super::RunError;
 use crate::model::{Case, RegionKind, RegionShape};
 use mps::bodies::{Body, Nozzle, Outlet};
 use mps::geometry::{self, GeometryError, Region, Role, Shape};
-use mps::terms::collision::Collision;
-use mps::terms::pressure::{PpeSource, PressureGradient, WallPressure};
-use mps::terms::repulsion::PairRepulsion;
-use mps::terms::shifting::Shifting;
-use mps::terms::viscosity::ViscousForm;
-use mps::{Config, Domain, Kernel, Material, Simulation, Vect};
+use mps::{Config, Domain, Material, Simulation, Vect};
 
 /// Bytes of memory one particle needs, counting its neighbour list and PPE row.
 fn bytes_per_particle(dim: usize) -> f64 {
@@ -48,7 +43,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Simulation<D>, RunError> {
     for a in 0..D {
         domain.periodic[a] = case.periodic[a];
     }
-    let kernel = Kernel::new(D, case.spacing_m, n.re_number_density, n.re_laplacian);
+    let kernel = super::numerics::kernel::<D>(n, case.spacing_m);
     let regions: Vec<Region<D>> = case
         .regions
         .iter()
@@ -94,58 +89,12 @@ pub fn build<const D: usize>(case: &Case) -> Result<Simulation<D>, RunError> {
         })
     })?;
     let mut config = Config::new(domain, case.spacing_m);
-    config.kernel = kernel;
     config.gravity_m_per_s2 = vect(&case.gravity_m_per_s2);
     config.courant = case.courant;
     config.max_time_step_s = case.max_time_step_s;
     config.min_time_step_s = case.min_time_step_s;
     config.first_time_step_s = case.first_time_step_s;
-    config.pressure.source = if n.number_density_source {
-        PpeSource::NumberDensity {
-            relaxation: n.density_relaxation,
-        }
-    } else {
-        PpeSource::Mixed {
-            blend: n.source_blend,
-        }
-    };
-    config.pressure.max_density_error = n.max_density_error;
-    config.pressure.compressibility_per_pa = n.compressibility_per_pa;
-    config.pressure.solver.relative_tolerance = n.ppe_tolerance;
-    config.pressure.solver.max_iterations = n.ppe_max_iterations;
-    config.pressure.clamp_negative = n.clamp_negative_pressure;
-    config.pressure.gradient = if n.corrected_gradient {
-        PressureGradient::Corrected
-    } else {
-        PressureGradient::MinimumPressure
-    };
-    config.pressure.wall_pressure = if n.extrapolated_wall_pressure {
-        WallPressure::Extrapolated
-    } else {
-        WallPressure::Solved
-    };
-    config.pressure.incremental = n.incremental_pressure;
-    config.viscous_form = if n.stress_viscosity {
-        ViscousForm::Stress
-    } else {
-        ViscousForm::Laplacian
-    };
-    config.smagorinsky = (n.smagorinsky > 0.0).then_some(n.smagorinsky);
-    config.pair_repulsion = (n.pair_repulsion > 0.0).then_some(PairRepulsion {
-        coefficient: n.pair_repulsion,
-    });
-    config.shifting = (n.shifting > 0.0).then_some(Shifting {
-        coefficient: n.shifting,
-    });
-    config.collision = n.collision.then_some(Collision {
-        distance_ratio: n.collision_distance,
-        restitution: n.restitution,
-    });
-    config.free_surface.number_density_ratio = n.surface_number_density_ratio;
-    config.free_surface.neighbour_ratio = n.surface_neighbour_ratio;
-    config.neighbour_skin_ratio = n.neighbour_skin;
-    config.reorder_every = n.reorder_every;
-    config.max_velocity_m_per_s = n.max_velocity_m_per_s;
+    super::numerics::configure(n, case.spacing_m, &mut config);
     let materials = case
         .materials
         .iter()

@@ -170,7 +170,7 @@ fn ground_stays_at_rest_in_a_tank() {
     at_rest("ground-60kPa", 1e-4, "", "");
 }
 
-/// A Newtonian fluid of 1e4 Pa·s with the same bound, run with the numerics of the
+/// A Newtonian fluid of 1e4 Pa·s with the same bound, run on the creeping-flow scheme of the
 /// compression test (incremental pressure, stress-form viscosity, corrected gradient,
 /// extrapolated walls) and a start-up ramp from 1 ms. Without the ramp the first 50 ms step
 /// meets gravity with no pressure to balance it, and the speed after 0.5 s is 2.9e-3 m/s.
@@ -179,7 +179,7 @@ fn very_viscous_newtonian_fluid_stays_at_rest_in_a_tank() {
     at_rest(
         "syrup",
         1e-4,
-        "pressure_scheme = \"incremental\"\nviscous_form = \"stress\"\npressure_gradient = \"corrected\"\nwall_pressure = \"extrapolated\"",
+        "scheme = \"creeping-flow\"",
         "first_step = \"1 ms\"",
     );
 }

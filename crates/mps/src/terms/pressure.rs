@@ -120,7 +120,7 @@ impl Default for PressureSettings {
         Self {
             gradient: PressureGradient::MinimumPressure,
             wall_pressure: WallPressure::Solved,
-            source: PpeSource::Mixed { blend: 0.01 },
+            source: PpeSource::Mixed { blend: 0.05 },
             compressibility_per_pa: 0.45e-9,
             solver: SolverSettings {
                 relative_tolerance: 1e-6,
