@@ -565,32 +565,5 @@ impl ImplicitViscosity {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::terms::fixture::{DENSITY, L0, lattice};
-
-    /// The explicit viscous acceleration of u = (y²/L0, 0) is 2ν/L0 along x in both forms
-    /// (∇²u = (2/L0, 0), ∇·u = 0), for every particle with a full neighbourhood.
-    #[test]
-    fn the_viscous_acceleration_of_a_parabolic_shear_is_two_nu() {
-        let eta = 0.5;
-        for form in [ViscousForm::Laplacian, ViscousForm::Stress] {
-            let (lat, mut p) = lattice::<2>(6, |_| Some(Kind::Fluid));
-            for i in 0..p.len() {
-                p.velocity[i][0] = p.position[i][1].powi(2) / L0;
-                p.viscosity_pa_s[i] = eta;
-            }
-            let mut acc = vec![Vect::<2>::zeros(); p.len()];
-            ExplicitViscosity { form }.accelerate(&lat.ctx(1e-3), &p, &mut acc);
-            let expected = 2.0 * eta / DENSITY / L0;
-            for i in (0..p.len()).filter(|&i| p.position[i].abs().max() < 2.9 * L0) {
-                let error = (acc[i] - Vect::<2>::new(expected, 0.0)).norm() / expected;
-                assert!(
-                    error < 1e-10,
-                    "{form:?}: error {error} at {:?}",
-                    p.position[i]
-                );
-            }
-        }
-    }
-}
+#[path = "viscosity_tests.rs"]
+mod tests;
