@@ -1,7 +1,10 @@
 //! Issue 3, validation 5: a 2D square drop without gravity relaxes to a circle under
-//! surface tension, and the pressure inside matches the Laplace pressure σ/R within 15 %.
+//! surface tension, and the pressure inside matches the Laplace pressure σ/R within 8 %.
 //! The pressure of a projection method swings from step to step, so the inside pressure is
-//! the mean over the steps of the second half of the run.
+//! the mean over the steps of the second half of the run. The bars are the measured error
+//! plus its scatter (docs/validation.md, surface tension): the pressure 4.3 % off, with a
+//! standard error of 3.3 % for a mean over one second; the outline round to 1.4 % of R; the
+//! centre, which symmetry keeps, within 1e-11 m.
 
 use crate::common::{case, run_to, save, save_csv};
 use jetgrout::plots::{Plot, Series, Style};
@@ -139,10 +142,10 @@ fn square_drop_relaxes_to_a_circle_at_the_laplace_pressure() {
         centre[1]
     );
     assert_eq!(sim.removed(), 0);
-    assert!(centre.norm() < l0, "the drop drifted to {centre:?}");
-    assert!(spread < 0.05 * radius, "not round: spread {spread:.4} m");
+    assert!(centre.norm() < 1e-3 * l0, "the drop drifted to {centre:?}");
+    assert!(spread < 0.025 * radius, "not round: spread {spread:.4} m");
     assert!(
-        error < 0.15,
+        error < 0.08,
         "Laplace pressure off by {:.0}%",
         100.0 * error
     );
