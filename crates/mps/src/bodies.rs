@@ -15,10 +15,8 @@
 //! thread count.
 
 use crate::geometry::Shape;
+pub use crate::particles::NO_BODY;
 use crate::vector::Vect;
-
-/// The body id of a particle that belongs to no body (fixed walls and fluid).
-pub const NO_BODY: u16 = u16::MAX;
 
 /// A rigid body's motion and the load of the last step.
 #[derive(Clone, Debug, PartialEq)]

@@ -1,7 +1,9 @@
 //! Particle storage as a structure of arrays, suited to parallel gather loops.
 
-use crate::bodies::NO_BODY;
 use crate::vector::Vect;
+
+/// The body id of a particle that belongs to no body (fixed walls and fluid).
+pub const NO_BODY: u16 = u16::MAX;
 
 /// What a particle is to the solver.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
