@@ -8,7 +8,7 @@
 use rayon::prelude::*;
 
 /// Rows per parallel work item in the vector kernels.
-const CHUNK: usize = 512;
+const CHUNK: usize = 2048;
 
 /// The rows `b · CHUNK ..` of a [`Csr`] matrix, in compressed-sparse-row form.
 #[derive(Clone, Debug, Default)]
