@@ -58,6 +58,11 @@ impl Kernel {
         }
     }
 
+    /// The smaller of the two radii.
+    pub fn re_min(&self) -> f64 {
+        self.re_n.min(self.re_lap)
+    }
+
     /// The largest radius any operator uses.
     pub fn re_max(&self) -> f64 {
         self.re_n.max(self.re_lap)

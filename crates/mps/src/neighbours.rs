@@ -150,24 +150,33 @@ impl<const D: usize> CellGrid<D> {
     }
 }
 
-/// A Verlet neighbour list in compressed-row form.
+/// A Verlet neighbour list in compressed-row form, with a second, shorter list for the
+/// operators of the smaller radius (the number density's, where the Laplacian's is larger):
+/// it holds, in the same order, the entries of the first that were within the smaller radius
+/// plus the skin, so an operator sees the same neighbours in the same order from either.
 #[derive(Clone, Debug, Default)]
 pub struct Neighbours<const D: usize> {
     radius: f64,
+    /// The smaller radius plus the skin.
+    inner_radius: f64,
     skin: f64,
     anchor: Vec<Vect<D>>,
     start: Vec<u32>,
     list: Vec<u32>,
+    inner_start: Vec<u32>,
+    inner_list: Vec<u32>,
     grid: CellGrid<D>,
     valid: bool,
     builds: u64,
 }
 
 impl<const D: usize> Neighbours<D> {
-    /// A list for operators of radius at most `re_max`, with `skin` of slack (m).
-    pub fn new(re_max: f64, skin: f64) -> Self {
+    /// A list for operators of radius at most `re_max`, with `skin` of slack (m), and a
+    /// shorter one for those of radius at most `re_min`.
+    pub fn new(re_min: f64, re_max: f64, skin: f64) -> Self {
         Self {
             radius: re_max + skin,
+            inner_radius: re_min.min(re_max) + skin,
             skin,
             ..Default::default()
         }
@@ -178,6 +187,17 @@ impl<const D: usize> Neighbours<D> {
     #[inline(always)]
     pub fn of(&self, i: usize) -> &[u32] {
         &self.list[self.start[i] as usize..self.start[i + 1] as usize]
+    }
+
+    /// The listed neighbours of `i` that may lie within `re`: the shorter list when `re` is
+    /// at most the smaller radius, else the whole list; both in the same order.
+    #[inline(always)]
+    pub fn within(&self, i: usize, re: f64) -> &[u32] {
+        if re + self.skin <= self.inner_radius {
+            &self.inner_list[self.inner_start[i] as usize..self.inner_start[i + 1] as usize]
+        } else {
+            self.of(i)
+        }
     }
 
     /// How many times the list has been rebuilt.
@@ -217,40 +237,55 @@ impl<const D: usize> Neighbours<D> {
     fn build(&mut self, domain: &Domain<D>, positions: &[Vect<D>], kinds: &[Kind]) {
         self.grid.configure(domain, self.radius);
         self.grid.fill(positions);
-        let r2 = self.radius * self.radius;
+        let (r2, inner2) = (
+            self.radius * self.radius,
+            self.inner_radius * self.inner_radius,
+        );
         let grid = &self.grid;
-        let chunks: Vec<(Vec<u32>, Vec<u32>)> = (0..positions.len())
+        let chunks: Vec<[(Vec<u32>, Vec<u32>); 2]> = (0..positions.len())
             .collect::<Vec<_>>()
             .par_chunks(CHUNK)
             .map(|idx| {
-                let mut counts = Vec::with_capacity(idx.len());
-                let mut entries = Vec::new();
+                let [mut all, mut inner] =
+                    [(); 2].map(|_| (Vec::with_capacity(idx.len()), Vec::new()));
                 for &i in idx {
-                    let before = entries.len();
+                    let before = (all.1.len(), inner.1.len());
                     if kinds[i] != Kind::Dummy {
                         let pi = &positions[i];
                         grid.for_each_near(pi, |j| {
-                            if j as usize != i
-                                && domain.delta(pi, &positions[j as usize]).norm_squared() < r2
-                            {
-                                entries.push(j);
+                            let d2 = domain.delta(pi, &positions[j as usize]).norm_squared();
+                            if j as usize != i && d2 < r2 {
+                                all.1.push(j);
+                                if d2 < inner2 {
+                                    inner.1.push(j);
+                                }
                             }
                         });
                     }
-                    counts.push((entries.len() - before) as u32);
+                    all.0.push((all.1.len() - before.0) as u32);
+                    inner.0.push((inner.1.len() - before.1) as u32);
                 }
-                (counts, entries)
+                [all, inner]
             })
             .collect();
-        self.start.clear();
-        self.start.push(0);
-        self.list.clear();
-        for (counts, entries) in chunks {
-            for c in counts {
-                let last = *self.start.last().unwrap();
-                self.start.push(last + c);
+        for (k, (start, list)) in [
+            (&mut self.start, &mut self.list),
+            (&mut self.inner_start, &mut self.inner_list),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            start.clear();
+            start.push(0);
+            list.clear();
+            for chunk in &chunks {
+                let (counts, entries) = &chunk[k];
+                for c in counts {
+                    let last = *start.last().unwrap();
+                    start.push(last + c);
+                }
+                list.extend_from_slice(entries);
             }
-            self.list.extend_from_slice(&entries);
         }
         self.anchor.clear();
         self.anchor.extend_from_slice(positions);
@@ -288,12 +323,21 @@ mod tests {
             })
             .collect();
         let kinds = vec![Kind::Fluid; pos.len()];
-        let mut n = Neighbours::<2>::new(0.08, 0.02);
+        let mut n = Neighbours::<2>::new(0.05, 0.08, 0.02);
         assert!(n.ensure(&domain, &pos, &kinds));
         for i in 0..pos.len() {
             let mut got = n.of(i).to_vec();
             got.sort_unstable();
             assert_eq!(got, brute_force(&domain, &pos, 0.1, i), "particle {i}");
+            // The shorter list is the longer one's entries within 0.07, in the same order.
+            let inner: Vec<u32> = n
+                .of(i)
+                .iter()
+                .copied()
+                .filter(|&j| domain.delta(&pos[i], &pos[j as usize]).norm() < 0.07)
+                .collect();
+            assert_eq!(n.within(i, 0.05), inner.as_slice(), "particle {i}");
+            assert_eq!(n.within(i, 0.06), n.of(i), "particle {i}");
         }
         // Unmoved particles keep the list.
         assert!(!n.ensure(&domain, &pos, &kinds));

@@ -23,7 +23,7 @@ pub fn for_each_within<const D: usize>(
 ) {
     let xi = &positions[i];
     let re2 = re * re;
-    for &j in neighbours.of(i) {
+    for &j in neighbours.within(i, re) {
         let j = j as usize;
         let r = domain.delta(xi, &positions[j]);
         let r2 = r.norm_squared();

@@ -79,7 +79,7 @@ pub struct Simulation<const D: usize> {
     before_pressure: Corrections<D>,
     /// Corrections after the pressure-gradient correction (pair repulsion, shifting).
     after_pressure: Corrections<D>,
-    implicit_viscosity: Option<ImplicitViscosity>,
+    implicit_viscosity: Option<ImplicitViscosity<D>>,
     /// The Young–Laplace pressure of the free surface, when a material has a surface tension.
     surface_tension: Option<SurfaceTension>,
     /// σκ of each particle this step (empty without surface tension).
@@ -142,7 +142,7 @@ impl<const D: usize> Simulation<D> {
         };
         let next_id = particles.id.iter().max().map_or(0, |m| m + 1);
         let skin = config.neighbour_skin_ratio * config.kernel.spacing_m;
-        let neighbours = Neighbours::new(config.kernel.re_max(), skin);
+        let neighbours = Neighbours::new(config.kernel.re_min(), config.kernel.re_max(), skin);
         let pressure = PressureSolver::new(config.pressure, config.viscous_form);
         let before_pressure = config.corrections_before_pressure();
         let after_pressure = config.corrections_after_pressure();

@@ -30,7 +30,7 @@ fn lattice<const D: usize>(re_lap_ratio: f64) -> (Domain<D>, Kernel, Particles<D
     };
     let p = fill(&domain, L0, kernel.re_max(), &[region]).unwrap();
     assert!(p.kind.iter().all(|&k| k == Kind::Fluid));
-    let mut nb = Neighbours::<D>::new(kernel.re_max(), 0.0);
+    let mut nb = Neighbours::<D>::new(kernel.re_min(), kernel.re_max(), 0.0);
     nb.ensure(&domain, &p.position, &p.kind);
     (domain, kernel, p, nb)
 }

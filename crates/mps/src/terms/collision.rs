@@ -57,7 +57,7 @@ impl Collision {
                 }
                 let mut hits = 0;
                 let mi = ctx.density(pp, i);
-                for &j in ctx.neighbours.of(i) {
+                for &j in ctx.neighbours.within(i, d) {
                     let j = j as usize;
                     let r = ctx.domain.delta(&pp.position[i], &pp.position[j]);
                     let r2 = r.norm_squared();

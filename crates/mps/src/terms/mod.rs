@@ -161,7 +161,7 @@ pub(crate) mod fixture {
         }
         let extent = Vect::<D>::repeat((k + 4) as f64 * L0);
         let kernel = Kernel::new(D, L0, 2.1, 3.1);
-        let neighbours = Neighbours::new(kernel.re_max(), 0.0);
+        let neighbours = Neighbours::new(kernel.re_min(), kernel.re_max(), 0.0);
         let mut lattice = Lattice {
             domain: Domain::new(-extent, extent),
             kernel,
@@ -175,7 +175,7 @@ pub(crate) mod fixture {
     impl<const D: usize> Lattice<D> {
         /// Rebuilds the neighbour list after particles moved.
         pub fn refresh(&mut self, p: &Particles<D>) {
-            self.neighbours = Neighbours::new(self.kernel.re_max(), 0.0);
+            self.neighbours = Neighbours::new(self.kernel.re_min(), self.kernel.re_max(), 0.0);
             self.neighbours.ensure(&self.domain, &p.position, &p.kind);
         }
 

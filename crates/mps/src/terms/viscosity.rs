@@ -23,7 +23,7 @@ use crate::neighbours::CHUNK;
 use crate::operators::for_each_within;
 use crate::particles::{Kind, Particles};
 use crate::rheology::ShearRateInvariant;
-use crate::solve::{Csr, Pcg, SolveStats, SolverSettings};
+use crate::solve::{BlockCsr, Csr, Pcg, SolveStats, SolverSettings};
 use crate::vector::Vect;
 use nalgebra::SMatrix;
 use rayon::prelude::*;
@@ -316,12 +316,15 @@ fn remember<const D: usize>(p: &mut Particles<D>, unknowns: &[u32]) {
 /// last solve's, [`initial_guess`]): for the Laplacian one matrix for
 /// every component in turn, for the stress form one system of all components (unknown
 /// D·row + axis).
-pub struct ImplicitViscosity {
+pub struct ImplicitViscosity<const D: usize> {
     pub solver: SolverSettings,
     pub form: ViscousForm,
     /// Start from the last solve's velocities ([`initial_guess`]).
     pub warm_start: bool,
+    /// The Laplacian's matrix, one for every component.
     matrix: Csr,
+    /// The stress form's matrix, of D × D blocks.
+    blocks: BlockCsr<D>,
     pcg: Pcg,
     unknowns: Vec<u32>,
     row_of: Vec<u32>,
@@ -331,13 +334,14 @@ pub struct ImplicitViscosity {
 
 const NO_ROW: u32 = u32::MAX;
 
-impl ImplicitViscosity {
+impl<const D: usize> ImplicitViscosity<D> {
     pub fn new(solver: SolverSettings, form: ViscousForm, warm_start: bool) -> Self {
         Self {
             solver,
             form,
             warm_start,
             matrix: Csr::default(),
+            blocks: BlockCsr::default(),
             pcg: Pcg::default(),
             unknowns: Vec::new(),
             row_of: Vec::new(),
@@ -348,11 +352,7 @@ impl ImplicitViscosity {
 
     /// Replaces the fluid velocities by the solution; returns the stats of the slowest
     /// solve (its iteration count), or `None` when no fluid has viscosity.
-    pub fn solve<const D: usize>(
-        &mut self,
-        ctx: &Context<D>,
-        p: &mut Particles<D>,
-    ) -> Option<SolveStats> {
+    pub fn solve(&mut self, ctx: &Context<D>, p: &mut Particles<D>) -> Option<SolveStats> {
         self.unknowns.clear();
         self.row_of.clear();
         for i in 0..p.len() {
@@ -375,7 +375,7 @@ impl ImplicitViscosity {
     /// The wall terms of each unknown, for the pairs with walls and with fluid that has no
     /// viscosity (known velocities): the diagonal block Σ Δt c η w f P, and the same block
     /// times the neighbour's velocity, which goes to the right-hand side.
-    fn wall_terms<const D: usize>(
+    fn wall_terms(
         form: ViscousForm,
         ctx: &Context<D>,
         pp: &Particles<D>,
@@ -411,11 +411,7 @@ impl ImplicitViscosity {
             .collect()
     }
 
-    fn solve_componentwise<const D: usize>(
-        &mut self,
-        ctx: &Context<D>,
-        p: &mut Particles<D>,
-    ) -> SolveStats {
+    fn solve_componentwise(&mut self, ctx: &Context<D>, p: &mut Particles<D>) -> SolveStats {
         let Self {
             solver,
             matrix,
@@ -488,14 +484,10 @@ impl ImplicitViscosity {
     }
 
     /// The stress form: the pair block Δt c η_ij w e eᵀ couples the components.
-    fn solve_coupled<const D: usize>(
-        &mut self,
-        ctx: &Context<D>,
-        p: &mut Particles<D>,
-    ) -> SolveStats {
+    fn solve_coupled(&mut self, ctx: &Context<D>, p: &mut Particles<D>) -> SolveStats {
         let Self {
             solver,
-            matrix,
+            blocks,
             pcg,
             unknowns,
             row_of,
@@ -510,13 +502,14 @@ impl ImplicitViscosity {
         let (unknowns, row_of) = (&*unknowns, &*row_of);
         let pp = &*p;
         let walls = Self::wall_terms(ViscousForm::Stress, ctx, pp, unknowns, row_of);
-        matrix.assemble_blocks(unknowns.len(), D, |row, cols, vals| {
+        blocks.assemble(unknowns.len(), |row, cols, vals| {
             let i = unknowns[row] as usize;
+            let own = vals.len();
+            cols.push(row as u32);
             for a in 0..D {
                 for b in 0..D {
-                    cols[a].push((row * D + b) as u32);
                     let mass = if a == b { ctx.density(pp, i) } else { 0.0 };
-                    vals[a].push(mass + walls[row].0[(a, b)]);
+                    vals.push(mass + walls[row].0[(a, b)]);
                 }
             }
             for_each_within(
@@ -528,12 +521,12 @@ impl ImplicitViscosity {
                 |j, r, r2, w| {
                     if row_of[j] != NO_ROW {
                         let k = scale * pair_viscosity(pp, i, j) * w / r2;
+                        cols.push(row_of[j]);
                         for a in 0..D {
                             for b in 0..D {
                                 let v = k * r[a] * r[b];
-                                vals[a][b] += v;
-                                cols[a].push((row_of[j] as usize * D + b) as u32);
-                                vals[a].push(-v);
+                                vals[own + a * D + b] += v;
+                                vals.push(-v);
                             }
                         }
                     }
@@ -551,7 +544,7 @@ impl ImplicitViscosity {
             let guess = initial_guess(pp, i as usize, warm);
             (0..D).map(move |a| guess[a])
         }));
-        let stats = pcg.solve(matrix, rhs, solution, *solver);
+        let stats = pcg.solve(blocks, rhs, solution, *solver);
         for (row, &i) in unknowns.iter().enumerate() {
             for a in 0..D {
                 p.velocity[i as usize][a] = solution[row * D + a];

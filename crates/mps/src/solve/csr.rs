@@ -1,0 +1,140 @@
+//! A sparse matrix in compressed-sparse-row form, assembled and multiplied block-parallel.
+
+use super::SpdMatrix;
+use rayon::prelude::*;
+
+/// Rows per storage block of a [`Csr`] matrix, which is the work item of its assembly and
+/// its product. Smaller than the reductions' chunk ([`super::dot`]) so that two threads share a matrix of a few thousand
+/// rows evenly; the products' sums are row by row, so this size leaves every bit unchanged.
+pub(super) const BLOCK: usize = 512;
+
+/// The rows `b · BLOCK ..` of a [`Csr`] matrix, in compressed-sparse-row form.
+#[derive(Clone, Debug, Default)]
+struct Chunk {
+    row_start: Vec<u32>,
+    col: Vec<u32>,
+    val: Vec<f64>,
+}
+
+impl Chunk {
+    fn clear(&mut self) {
+        self.row_start.clear();
+        self.row_start.push(0);
+        self.col.clear();
+        self.val.clear();
+    }
+
+    fn entries(&self, k: usize) -> impl Iterator<Item = (usize, f64)> + '_ {
+        let (a, e) = (self.row_start[k] as usize, self.row_start[k + 1] as usize);
+        self.col[a..e]
+            .iter()
+            .zip(&self.val[a..e])
+            .map(|(c, v)| (*c as usize, *v))
+    }
+}
+
+/// A square sparse matrix in compressed-sparse-row form, stored as blocks of `BLOCK` rows:
+/// each block is assembled and multiplied by one parallel work item, and its buffers are
+/// kept between steps, so assembly neither allocates nor copies once they have grown.
+#[derive(Clone, Debug, Default)]
+pub struct Csr {
+    chunks: Vec<Chunk>,
+    rows: usize,
+}
+
+impl Csr {
+    pub fn nnz(&self) -> usize {
+        self.chunks.iter().map(|c| c.val.len()).sum()
+    }
+
+    /// Assembles the matrix from per-row closures run in parallel: `row(i, cols, vals)` pushes
+    /// the entries of row `i`.
+    pub fn assemble<F>(&mut self, rows: usize, row: F)
+    where
+        F: Fn(usize, &mut Vec<u32>, &mut Vec<f64>) + Sync,
+    {
+        self.prepare(rows);
+        self.chunks.par_iter_mut().enumerate().for_each(|(b, c)| {
+            for i in b * BLOCK..((b + 1) * BLOCK).min(rows) {
+                row(i, &mut c.col, &mut c.val);
+                c.row_start.push(c.col.len() as u32);
+            }
+        });
+    }
+
+    /// Empties the matrix for `rows` rows, keeping the blocks' buffers.
+    fn prepare(&mut self, rows: usize) {
+        self.rows = rows;
+        self.chunks
+            .resize_with(rows.div_ceil(BLOCK), Chunk::default);
+        self.chunks.iter_mut().for_each(Chunk::clear);
+    }
+}
+
+impl SpdMatrix for Csr {
+    fn rows(&self) -> usize {
+        self.rows
+    }
+
+    /// y = A x, row-parallel, one work item a block.
+    fn mul(&self, x: &[f64], y: &mut [f64]) {
+        y.par_chunks_mut(BLOCK)
+            .zip(&self.chunks)
+            .for_each(|(ys, c)| {
+                for (k, yi) in ys.iter_mut().enumerate() {
+                    *yi = c.entries(k).fold(0.0, |s, (j, v)| s + v * x[j]);
+                }
+            });
+    }
+
+    /// The diagonal entries (zero where a row stores none).
+    fn diagonal(&self, out: &mut Vec<f64>) {
+        out.clear();
+        for (b, c) in self.chunks.iter().enumerate() {
+            out.extend((0..c.row_start.len() - 1).map(|k| {
+                c.entries(k)
+                    .find(|&(j, _)| j == b * BLOCK + k)
+                    .map_or(0.0, |(_, v)| v)
+            }));
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::{Pcg, SolverSettings};
+    use super::*;
+
+    /// 1D Dirichlet Laplacian (tridiagonal 2, −1), exact solution known for b = 1.
+    #[test]
+    fn pcg_solves_1d_poisson() {
+        let n = 5000;
+        let mut a = Csr::default();
+        a.assemble(n, |i, c, v| {
+            if i > 0 {
+                c.push(i as u32 - 1);
+                v.push(-1.0);
+            }
+            c.push(i as u32);
+            v.push(2.0);
+            if i + 1 < n {
+                c.push(i as u32 + 1);
+                v.push(-1.0);
+            }
+        });
+        assert_eq!(a.nnz(), 3 * n - 2);
+        let b = vec![1.0; n];
+        let mut x = vec![0.0; n];
+        let s = SolverSettings {
+            relative_tolerance: 1e-10,
+            max_iterations: 10 * n,
+        };
+        let stats = Pcg::default().solve(&a, &b, &mut x, s);
+        assert!(stats.converged);
+        // x_i = (i+1)(n-i)/2 for the discrete problem.
+        for (i, xi) in x.iter().enumerate().step_by(97) {
+            let exact = (i as f64 + 1.0) * (n - i) as f64 / 2.0;
+            assert!((xi - exact).abs() < 1e-6 * exact, "{i}: {xi} vs {exact}");
+        }
+    }
+}

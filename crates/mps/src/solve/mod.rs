@@ -1,0 +1,177 @@
+//! Sparse symmetric positive-definite solves: matrices assembled block-parallel (scalar CSR,
+//! [`Csr`], and D × D block CSR, [`BlockCsr`]) and a Jacobi-preconditioned conjugate gradient
+//! (Hestenes & Stiefel 1952; Saad 2003, Alg. 9.1).
+//!
+//! Written by hand because no Rust crate offers a parallel sparse matrix–vector product with
+//! CG (see shared/design/dependencies.md). Reductions sum fixed-size chunks in a fixed order,
+//! so the result does not depend on the thread count.
+
+mod block_csr;
+mod csr;
+
+pub use block_csr::BlockCsr;
+pub use csr::Csr;
+
+use rayon::prelude::*;
+
+/// A symmetric positive-definite matrix, as the conjugate gradient uses it.
+pub trait SpdMatrix: Sync {
+    fn rows(&self) -> usize;
+    /// y = A x.
+    fn mul(&self, x: &[f64], y: &mut [f64]);
+    /// The diagonal entries, in row order.
+    fn diagonal(&self, out: &mut Vec<f64>);
+}
+
+/// Rows per partial sum of the reductions ([`dot`]): fixed, so that the sums, and with them
+/// every solve, do not depend on the thread count.
+const CHUNK: usize = 2048;
+
+/// Deterministic parallel dot product.
+pub fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let partial: Vec<f64> = a
+        .par_chunks(CHUNK)
+        .zip(b.par_chunks(CHUNK))
+        .map(|(x, y)| x.iter().zip(y).map(|(p, q)| p * q).sum::<f64>())
+        .collect();
+    partial.iter().sum()
+}
+
+/// Settings of an iterative solve.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SolverSettings {
+    /// Stop when ‖r‖ ≤ tolerance · ‖b‖.
+    pub relative_tolerance: f64,
+    pub max_iterations: usize,
+}
+
+/// What a solve did.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SolveStats {
+    pub iterations: usize,
+    /// ‖r‖ / ‖b‖ at exit.
+    pub relative_residual: f64,
+    pub converged: bool,
+}
+
+/// Work buffers of the conjugate gradient, kept between solves to avoid reallocation.
+#[derive(Clone, Debug, Default)]
+pub struct Pcg {
+    r: Vec<f64>,
+    z: Vec<f64>,
+    p: Vec<f64>,
+    q: Vec<f64>,
+    inv_diag: Vec<f64>,
+}
+
+impl Pcg {
+    /// Solves A x = b for SPD `a`, starting from the given `x` (a warm start).
+    pub fn solve(
+        &mut self,
+        a: &impl SpdMatrix,
+        b: &[f64],
+        x: &mut [f64],
+        s: SolverSettings,
+    ) -> SolveStats {
+        let n = a.rows();
+        let bnorm = dot(b, b).sqrt();
+        if n == 0 || bnorm == 0.0 {
+            x.iter_mut().for_each(|v| *v = 0.0);
+            return SolveStats {
+                iterations: 0,
+                relative_residual: 0.0,
+                converged: true,
+            };
+        }
+        a.diagonal(&mut self.inv_diag);
+        self.inv_diag
+            .iter_mut()
+            .for_each(|d| *d = if *d > 0.0 { 1.0 / *d } else { 1.0 });
+        for v in [&mut self.r, &mut self.z, &mut self.p, &mut self.q] {
+            v.resize(n, 0.0);
+        }
+        a.mul(x, &mut self.q);
+        self.r
+            .par_iter_mut()
+            .zip(b)
+            .zip(&self.q)
+            .for_each(|((r, b), q)| *r = b - q);
+        let precondition = |z: &mut [f64], r: &[f64], d: &[f64]| {
+            z.par_iter_mut()
+                .zip(r)
+                .zip(d)
+                .for_each(|((z, r), d)| *z = r * d);
+        };
+        precondition(&mut self.z, &self.r, &self.inv_diag);
+        self.p.copy_from_slice(&self.z);
+        let mut rz = dot(&self.r, &self.z);
+        let mut rel = dot(&self.r, &self.r).sqrt() / bnorm;
+        let mut it = 0;
+        while rel > s.relative_tolerance && it < s.max_iterations {
+            a.mul(&self.p, &mut self.q);
+            let pq = dot(&self.p, &self.q);
+            if pq <= 0.0 {
+                break;
+            }
+            let (rz_new, rr) = self.update(x, rz / pq);
+            let beta = rz_new / rz;
+            rz = rz_new;
+            self.p
+                .par_iter_mut()
+                .zip(&self.z)
+                .for_each(|(p, z)| *p = z + beta * *p);
+            rel = rr.sqrt() / bnorm;
+            it += 1;
+        }
+        SolveStats {
+            iterations: it,
+            relative_residual: rel,
+            converged: rel <= s.relative_tolerance,
+        }
+    }
+
+    /// One pass of the CG update: x += α p, r −= α q, z = M⁻¹ r; returns r · z and r · r,
+    /// each summed as `dot` sums (fixed chunks, in order), so the result does not depend on
+    /// the thread count.
+    fn update(&mut self, x: &mut [f64], alpha: f64) -> (f64, f64) {
+        let partial: Vec<(f64, f64)> = x
+            .par_chunks_mut(CHUNK)
+            .zip(self.r.par_chunks_mut(CHUNK))
+            .zip(self.z.par_chunks_mut(CHUNK))
+            .zip(self.p.par_chunks(CHUNK))
+            .zip(self.q.par_chunks(CHUNK))
+            .zip(self.inv_diag.par_chunks(CHUNK))
+            .map(|(((((x, r), z), p), q), d)| {
+                let (mut rz, mut rr) = (0.0, 0.0);
+                for k in 0..x.len() {
+                    x[k] += alpha * p[k];
+                    r[k] -= alpha * q[k];
+                    z[k] = r[k] * d[k];
+                    rz += r[k] * z[k];
+                    rr += r[k] * r[k];
+                }
+                (rz, rr)
+            })
+            .collect();
+        (
+            partial.iter().map(|p| p.0).sum(),
+            partial.iter().map(|p| p.1).sum(),
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn dot_is_independent_of_thread_count() {
+        let a: Vec<f64> = (0..100_000).map(|i| (i as f64).sin()).collect();
+        let one = rayon::ThreadPoolBuilder::new()
+            .num_threads(1)
+            .build()
+            .unwrap();
+        let serial = one.install(|| dot(&a, &a));
+        assert_eq!(serial.to_bits(), dot(&a, &a).to_bits());
+    }
+}
