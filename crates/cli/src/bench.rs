@@ -38,6 +38,8 @@ pub fn run(quick: bool) -> Result<(), String> {
         let opts = RunOptions {
             out_dir: dir.join(format!("{name}-{spacing}")),
             csv_every_s: None,
+            // The benchmark's own temporary folder.
+            overwrite: true,
         };
         let s = runner::run(&case, &opts, &mut |_| {}).map_err(|e| e.to_string())?;
         println!(

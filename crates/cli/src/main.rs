@@ -38,6 +38,27 @@ struct RunArgs {
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
+    /// Replace an earlier run's outputs in the output directory: the files its manifest
+    /// (jetgrout-outputs.txt) lists are removed first; nothing else is touched.
+    #[arg(long)]
+    overwrite: bool,
+    /// Exit 0 even when some pressure or viscosity solve stopped short of its tolerance
+    /// (by default such a run ends with status "unconverged" and exit code 3).
+    #[arg(long)]
+    accept_unconverged: bool,
+}
+
+/// Why the command failed, and its exit code: 2 for bad input or a run that blew up, 3 for
+/// a run whose solves did not all converge.
+enum Failure {
+    Input(String),
+    Unconverged(String),
+}
+
+impl From<String> for Failure {
+    fn from(message: String) -> Self {
+        Failure::Input(message)
+    }
 }
 
 #[derive(Subcommand)]
@@ -193,12 +214,18 @@ fn main() -> ExitCode {
             out: None,
             csv_every: None,
             quiet: false,
+            overwrite: false,
+            accept_unconverged: false,
         },
     })) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(message) => {
+        Err(Failure::Input(message)) => {
             eprintln!("error: {message}");
             ExitCode::from(2)
+        }
+        Err(Failure::Unconverged(message)) => {
+            eprintln!("error: {message}");
+            ExitCode::from(3)
         }
     }
 }
@@ -213,16 +240,16 @@ fn embedded(name: &str) -> Result<Case, String> {
     Case::from_toml(text, name).map_err(|e| e.to_string())
 }
 
-fn execute(command: Command) -> Result<(), String> {
-    match command {
+fn execute(command: Command) -> Result<(), Failure> {
+    let done: Result<(), String> = match command {
         Command::Run { case, args } => {
             let case = match case {
                 Some(path) => Case::from_file(&path).map_err(|e| e.to_string())?,
                 None => embedded(cases::DEFAULT)?,
             };
-            run_case(&case, &args)
+            return run_case(&case, &args);
         }
-        Command::Demo { name, args } => run_case(&embedded(&name)?, &args),
+        Command::Demo { name, args } => return run_case(&embedded(&name)?, &args),
         Command::Case {
             action: CaseAction::List,
         } => {
@@ -266,7 +293,8 @@ fn execute(command: Command) -> Result<(), String> {
             critical_shear_rate,
             json,
         } => params(&qu, yield_parameter, critical_shear_rate.as_deref(), json),
-    }
+    };
+    done.map_err(Failure::Input)
 }
 
 /// A quantity given on the command line: a number in SI or a string with a unit.
@@ -388,7 +416,30 @@ fn estimate(jet: &JetArgs, qu: &str, rod: &str, json: bool) -> Result<(), String
     Ok(())
 }
 
-fn run_case(case: &Case, args: &RunArgs) -> Result<(), String> {
+/// The case's `name` as the folder under out/ that a run without `--out` writes to: one plain
+/// path component, so that a run never writes outside out/.
+fn plain_folder_name(name: &str) -> Result<&str, String> {
+    let plain = !name.is_empty()
+        && name != "."
+        && name != ".."
+        && !name
+            .chars()
+            .any(|c| matches!(c, '/' | '\\' | ':') || c.is_control());
+    if plain {
+        Ok(name)
+    } else {
+        Err(format!(
+            "the case's `name` = {name:?} is not a plain folder name, and a run without --out writes to out/<name>; use a name without '/', '\\', ':' or '..', or pass --out"
+        ))
+    }
+}
+
+fn run_case(case: &Case, args: &RunArgs) -> Result<(), Failure> {
+    let out = match &args.out {
+        Some(out) => out.clone(),
+        None => PathBuf::from("out").join(plain_folder_name(&case.name)?),
+    };
+    jetgrout::run::check_output_folder(&out, args.overwrite).map_err(|e| e.to_string())?;
     for w in &case.warnings {
         eprintln!("warning: {w}");
     }
@@ -408,17 +459,12 @@ fn run_case(case: &Case, args: &RunArgs) -> Result<(), String> {
     if let Some(s) = args.csv_every
         && !(s > 0.0 && s.is_finite())
     {
-        return Err(format!(
-            "--csv-every must be a positive number of seconds, got {s}"
-        ));
+        return Err(format!("--csv-every must be a positive number of seconds, got {s}").into());
     }
-    let out = args
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("out").join(&case.name));
     let opts = RunOptions {
         out_dir: out.clone(),
         csv_every_s: args.csv_every,
+        overwrite: args.overwrite,
     };
     let bar = if args.quiet {
         ProgressBar::hidden()
@@ -481,5 +527,23 @@ fn run_case(case: &Case, args: &RunArgs) -> Result<(), String> {
             e.column_diameter_m
         );
     }
-    Ok(())
+    match &summary.first_unconverged {
+        Some(u) if !args.accept_unconverged => Err(Failure::Unconverged(format!(
+            "{} solves in {} steps stopped short of their tolerance, the first at step {} (t = {:.6} s): the {} solve, at relative residual {:.3e} after {} iterations; the outputs in {} are complete but may be wrong (status \"unconverged\" in summary.json); {}, or pass --accept-unconverged",
+            summary.unconverged_solves,
+            summary.steps,
+            u.step,
+            u.time_s,
+            u.solve,
+            u.relative_residual,
+            u.iterations,
+            out.display(),
+            if u.solve == "pressure" {
+                "raise [numerics] ppe_max_iterations or ppe_tolerance"
+            } else {
+                "shorten [time] max_step"
+            }
+        ))),
+        _ => Ok(()),
+    }
 }

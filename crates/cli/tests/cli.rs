@@ -228,3 +228,156 @@ fn plot_charts_csv_columns_and_names_a_missing_one() {
         stderr(&bad)
     );
 }
+
+/// A fresh folder under the system's temporary directory, and the embedded hydrostatic
+/// tank cut to 0.01 s, with `name`, written into it as `case.toml`.
+fn short_case(test: &str, name: &str) -> (std::path::PathBuf, std::path::PathBuf) {
+    let dir = std::env::temp_dir().join(format!("jetgrout-cli-{test}-{}", std::process::id()));
+    std::fs::remove_dir_all(&dir).ok();
+    std::fs::create_dir_all(&dir).unwrap();
+    let o = jetgrout(&["case", "show", "hydrostatic"]);
+    let text = String::from_utf8(o.stdout).unwrap();
+    let text = text
+        .replace("name = \"hydrostatic\"", &format!("name = {name:?}"))
+        .replace("end_time = \"1.5 s\"", "end_time = \"0.01 s\"");
+    let case = dir.join("case.toml");
+    std::fs::write(&case, text).unwrap();
+    (dir, case)
+}
+
+/// A run into a folder that holds an earlier run's outputs is refused with one line that
+/// names `--overwrite`, and exit 2; with `--overwrite` it replaces that run's files and
+/// keeps the one the user put there.
+#[test]
+fn a_used_output_folder_is_refused_and_overwrite_keeps_the_users_files() {
+    let (dir, case) = short_case("folder", "tank");
+    let out = dir.join("out");
+    let run = |extra: &[&str]| {
+        let base = [
+            "run",
+            case.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        jetgrout(&[&base[..], &["--quiet"], extra].concat())
+    };
+    let first = run(&[]);
+    assert!(first.status.success(), "{}", stderr(&first));
+    let manifest = std::fs::read_to_string(out.join("jetgrout-outputs.txt")).unwrap();
+    for f in [
+        "summary.json",
+        "final.csv",
+        "vtk/particles.pvd",
+        "vtk/frame_00000.vtu",
+    ] {
+        assert!(manifest.lines().any(|l| l == f), "{f} not in the manifest");
+    }
+    std::fs::write(out.join("notes.txt"), "mine").unwrap();
+    let second = run(&[]);
+    assert_eq!(second.status.code(), Some(2));
+    let e = stderr(&second);
+    assert!(
+        e.contains("--overwrite") && e.contains("earlier run"),
+        "{e}"
+    );
+    assert_eq!(e.trim().lines().count(), 1, "{e}");
+    let third = run(&["--overwrite"]);
+    assert!(third.status.success(), "{}", stderr(&third));
+    assert!(out.join("summary.json").is_file());
+    assert_eq!(
+        std::fs::read_to_string(out.join("notes.txt")).unwrap(),
+        "mine"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A case whose `name` is a path is refused before anything is written when it would be
+/// the output folder (no `--out`): exit 2, one line naming the key.
+#[test]
+fn a_case_name_that_is_a_path_is_refused_as_a_folder() {
+    let (dir, case) = short_case("name", "../escape");
+    let work = dir.join("work");
+    std::fs::create_dir_all(&work).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_jetgrout"))
+        .args(["run", case.to_str().unwrap(), "--quiet"])
+        .current_dir(&work)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(e.contains("`name` = \"../escape\""), "{e}");
+    assert_eq!(e.trim().lines().count(), 1, "{e}");
+    assert!(!work.join("out").exists() && !work.join("escape").exists());
+    assert!(!dir.join("escape").exists());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A run whose pressure solves stop short of their tolerance (one iteration allowed) ends
+/// with status "unconverged" and exit 3, naming the step and the residual, and keeps its
+/// outputs; `--accept-unconverged` makes it exit 0.
+#[test]
+fn unconverged_solves_exit_3_unless_accepted() {
+    let (dir, case) = short_case("unconverged", "tank");
+    let text = std::fs::read_to_string(&case).unwrap();
+    std::fs::write(
+        &case,
+        text.replace("[numerics]\n", "[numerics]\nppe_max_iterations = 1\n"),
+    )
+    .unwrap();
+    let out = dir.join("out");
+    let o = jetgrout(&[
+        "run",
+        case.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    let e = stderr(&o);
+    let error = e.lines().find(|l| l.starts_with("error:")).unwrap();
+    assert!(
+        error.contains("at step 1 ") && error.contains("pressure solve, at relative residual"),
+        "{e}"
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(v["status"], "unconverged");
+    assert_eq!(v["first_unconverged"]["step"], 1);
+    assert!(out.join("final.csv").is_file());
+    let accepted = jetgrout(&[
+        "run",
+        case.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+        "--overwrite",
+        "--accept-unconverged",
+    ]);
+    assert!(accepted.status.success(), "{}", stderr(&accepted));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A domain whose neighbour-search grid would not fit in memory is refused before anything
+/// is allocated, naming `[domain]`, with exit 2 (it used to abort the process).
+#[test]
+fn a_domain_too_large_for_the_cell_grid_is_refused() {
+    let (dir, case) = short_case("domain", "tank");
+    let text = std::fs::read_to_string(&case).unwrap().replace(
+        "min = [\"-40 mm\", \"-40 mm\"]\nmax = [\"0.24 m\", \"0.4 m\"]",
+        "min = [\"-1000 km\", \"-1000 km\"]\nmax = [\"1000 km\", \"1000 km\"]",
+    );
+    std::fs::write(&case, text).unwrap();
+    let out = dir.join("out");
+    let o = jetgrout(&[
+        "run",
+        case.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let e = stderr(&o);
+    let error = e.lines().find(|l| l.starts_with("error:")).unwrap();
+    assert!(error.contains("[domain] spans 3.46"), "{e}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -2,6 +2,7 @@
 //! `vtk/` (VTU frames + `particles.pvd`), `frames/` (CSV frames + `times.csv`), `final.csv`
 //! and `summary.json`.
 
+mod folder;
 mod numerics;
 mod outputs;
 mod setup;
@@ -12,6 +13,8 @@ pub use setup::{apply_stage, build};
 use crate::model::{Case, Scheme};
 use crate::pictures;
 use crate::soilcrete::{self, Column, Estimate, Tracker};
+use folder::Folder;
+pub use folder::{MANIFEST, check as check_output_folder};
 use mps::Kind;
 use mps::io::csv;
 use outputs::{Outputs, frame, io_err, soilcrete_field};
@@ -27,6 +30,8 @@ pub enum RunError {
     Output { path: String, reason: String },
     #[error("{message}; the frames written so far are kept in {out}")]
     BlewUp { message: String, out: String },
+    #[error("{0}")]
+    FolderInUse(String),
 }
 
 /// Options of a run beyond the case file.
@@ -35,6 +40,8 @@ pub struct RunOptions {
     pub out_dir: PathBuf,
     /// Overrides the case's CSV frame interval.
     pub csv_every_s: Option<f64>,
+    /// Replace the files of an earlier run in `out_dir` (those its manifest lists).
+    pub overwrite: bool,
 }
 
 /// What the progress display gets after each step.
@@ -45,6 +52,17 @@ pub struct Progress {
     pub cg_iterations: usize,
 }
 
+/// The first solve of a run that stopped short of its tolerance.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct Unconverged {
+    pub step: u64,
+    pub time_s: f64,
+    /// `"pressure"` or `"viscosity"`.
+    pub solve: &'static str,
+    pub iterations: usize,
+    pub relative_residual: f64,
+}
+
 /// The content of `summary.json`.
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct Summary {
@@ -53,6 +71,8 @@ pub struct Summary {
     /// The named numerics scheme, and the `[numerics]` keys the case overrode.
     pub scheme: Scheme,
     pub numerics_overrides: Vec<String>,
+    /// `"completed"`, `"unconverged"` (some solve stopped short of its tolerance) or
+    /// `"blew up"`.
     pub status: String,
     pub error: Option<String>,
     pub particles: usize,
@@ -72,6 +92,8 @@ pub struct Summary {
     pub max_cg_iterations: usize,
     pub max_cg_relative_residual: f64,
     pub unconverged_solves: u64,
+    /// The first of them (the status is then `"unconverged"`).
+    pub first_unconverged: Option<Unconverged>,
     /// Mean and largest PCG iterations of the implicit viscosity (slowest component); zero
     /// when the viscosity is explicit.
     pub mean_viscosity_iterations: f64,
@@ -127,7 +149,8 @@ fn run_dim<const D: usize>(
     let tracker = case.column.clone().map(|c| Tracker::new(c, &sim));
     let csv_every = opts.csv_every_s.or(case.csv_every_s);
     let vtk_every = case.vtk_every_s.unwrap_or(case.end_time_s / 20.0);
-    let mut out = Outputs::new(&opts.out_dir, csv_every.is_some())?;
+    let folder = Folder::take(&opts.out_dir, opts.overwrite)?;
+    let mut out = Outputs::new(folder, csv_every.is_some())?;
     let p = &sim.particles;
     let counts = (
         p.len(),
@@ -142,6 +165,7 @@ fn run_dim<const D: usize>(
     let started = Instant::now();
     let eps = 1e-12 * case.end_time_s;
     let mut failure = None;
+    let mut first_unconverged = None;
     // Steps land on output times, so the output schedule changes the run; writing frames
     // at the first step past their time instead waits for a stable viscoplastic scheme
     // (docs/validation.md, dam break).
@@ -182,6 +206,20 @@ fn run_dim<const D: usize>(
                     visc_max = visc_max.max(v.iterations);
                     unconverged += u64::from(!v.converged);
                 }
+                let solves = [("pressure", Some(r.pressure)), ("viscosity", r.viscosity)];
+                if first_unconverged.is_none()
+                    && let Some((solve, Some(stats))) = solves
+                        .into_iter()
+                        .find(|(_, v)| v.is_some_and(|v| !v.converged))
+                {
+                    first_unconverged = Some(Unconverged {
+                        step: r.step,
+                        time_s: r.time_s,
+                        solve,
+                        iterations: stats.iterations,
+                        relative_residual: stats.relative_residual,
+                    });
+                }
                 progress(&Progress {
                     time_s: r.time_s,
                     end_time_s: case.end_time_s,
@@ -196,7 +234,7 @@ fn run_dim<const D: usize>(
         }
     }
     let wall = started.elapsed().as_secs_f64();
-    let final_csv = opts.out_dir.join("final.csv");
+    let final_csv = out.folder.file("final.csv")?;
     let flags = tracker.as_ref().map(|t| t.flags(&sim));
     csv::write(&final_csv, &frame(&sim, &soilcrete_field(&flags))).map_err(io_err(&final_csv))?;
     let column = tracker
@@ -205,7 +243,7 @@ fn run_dim<const D: usize>(
         .map(|(t, f)| t.measure(&sim, f));
     let mut pictures = Vec::new();
     if let (Some(t), Some(f), Some(c)) = (&tracker, &flags, &column) {
-        let path = opts.out_dir.join("column.csv");
+        let path = out.folder.file("column.csv")?;
         let mut text = String::from("z_m,diameter_m,mean_diameter_m,particles\n");
         for s in &c.slices {
             text += &format!(
@@ -220,6 +258,11 @@ fn run_dim<const D: usize>(
                     path: opts.out_dir.display().to_string(),
                     reason: e.to_string(),
                 })?;
+            for p in &written {
+                if let Some(name) = p.file_name().and_then(|n| n.to_str()) {
+                    out.folder.file(name)?;
+                }
+            }
             pictures = written.iter().map(|p| p.display().to_string()).collect();
         }
     }
@@ -231,6 +274,8 @@ fn run_dim<const D: usize>(
         numerics_overrides: case.numerics_overrides.clone(),
         status: if failure.is_some() {
             "blew up".into()
+        } else if unconverged > 0 {
+            "unconverged".into()
         } else {
             "completed".into()
         },
@@ -264,6 +309,7 @@ fn run_dim<const D: usize>(
         max_viscosity_iterations: visc_max,
         max_cg_relative_residual: res_max,
         unconverged_solves: unconverged,
+        first_unconverged,
         neighbour_list_builds: sim.neighbour_builds(),
         threads: rayon::current_num_threads(),
         vtk_frames: out.vtk.len(),
@@ -286,7 +332,7 @@ fn run_dim<const D: usize>(
         reduction: case.reduction,
         pictures,
     };
-    let path = opts.out_dir.join("summary.json");
+    let path = out.folder.file("summary.json")?;
     let json = serde_json::to_string_pretty(&summary).map_err(|e| RunError::Output {
         path: path.display().to_string(),
         reason: e.to_string(),

@@ -1,13 +1,14 @@
 //! The files a run writes while it runs: VTU frames with their PVD series, CSV frames.
 
 use super::RunError;
+use super::folder::Folder;
 use crate::soilcrete::Tracker;
 use mps::Simulation;
 use mps::io::{Field, Frame, csv, vtu};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 pub(super) struct Outputs {
-    dir: PathBuf,
+    pub(super) folder: Folder,
     /// The VTU frames written, with their times.
     pub(super) vtk: Vec<(f64, String)>,
     /// The CSV frames written.
@@ -22,19 +23,20 @@ pub(super) fn io_err(path: &Path) -> impl Fn(std::io::Error) -> RunError + '_ {
 }
 
 impl Outputs {
-    pub(super) fn new(dir: &Path, csv: bool) -> Result<Self, RunError> {
-        for sub in [dir.to_path_buf(), dir.join("vtk")]
+    pub(super) fn new(mut folder: Folder, csv: bool) -> Result<Self, RunError> {
+        let dir = folder.dir().to_path_buf();
+        for sub in [dir.join("vtk")]
             .iter()
             .chain(csv.then(|| dir.join("frames")).iter())
         {
             std::fs::create_dir_all(sub).map_err(io_err(sub))?;
         }
         if csv {
-            let t = dir.join("frames/times.csv");
+            let t = folder.file("frames/times.csv")?;
             std::fs::write(&t, "frame,time_s\n").map_err(io_err(&t))?;
         }
         Ok(Self {
-            dir: dir.to_path_buf(),
+            folder,
             vtk: Vec::new(),
             csv: 0,
         })
@@ -46,19 +48,21 @@ impl Outputs {
         tracker: Option<&Tracker>,
     ) -> Result<(), RunError> {
         let name = format!("frame_{:05}.vtu", self.vtk.len());
-        let path = self.dir.join("vtk").join(&name);
+        let path = self.folder.file(&format!("vtk/{name}"))?;
         let flags = tracker.map(|t| t.flags(sim));
         vtu::write(&path, &frame(sim, &soilcrete_field(&flags))).map_err(io_err(&path))?;
         self.vtk.push((sim.time_s(), name));
         // Rewritten after every frame, so that a run that stops early leaves a valid series.
-        let pvd = self.dir.join("vtk/particles.pvd");
+        let pvd = self.folder.file("vtk/particles.pvd")?;
         vtu::write_pvd(&pvd, &self.vtk).map_err(io_err(&pvd))
     }
 
     pub(super) fn csv<const D: usize>(&mut self, sim: &Simulation<D>) -> Result<(), RunError> {
-        let path = self.dir.join(format!("frames/frame_{:05}.csv", self.csv));
+        let path = self
+            .folder
+            .file(&format!("frames/frame_{:05}.csv", self.csv))?;
         csv::write(&path, &frame(sim, &[])).map_err(io_err(&path))?;
-        let times = self.dir.join("frames/times.csv");
+        let times = self.folder.file("frames/times.csv")?;
         let line = format!("{},{}\n", self.csv, sim.time_s());
         use std::io::Write;
         std::fs::OpenOptions::new()

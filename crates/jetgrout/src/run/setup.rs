@@ -27,6 +27,31 @@ fn available_memory_bytes() -> f64 {
         .map_or(8.0 * 1024f64.powi(3), |kib| kib * 1024.0)
 }
 
+/// The neighbour search's cell grid spans the whole domain box, a cell no smaller than the
+/// list radius, at 8 bytes a cell (its offsets and their copy during the counting sort):
+/// refuses a domain whose grid would not fit in memory beside the particles (`need`
+/// bytes), or would pass the grid's 32-bit cell index.
+fn check_cell_grid(case: &Case, radius_m: f64, need: f64, have: f64) -> Result<(), RunError> {
+    let cells: f64 = (0..case.dimension)
+        .map(|a| {
+            ((case.domain_max[a] - case.domain_min[a]) / radius_m)
+                .ceil()
+                .max(1.0)
+                + 1.0
+        })
+        .product();
+    let bytes = 8.0 * cells;
+    if bytes + need > 0.8 * have || cells > f64::from(u32::MAX) {
+        return Err(RunError::Setup(format!(
+            "[domain] spans {cells:.3e} cells of the neighbour search ({radius_m:.4} m each), needing about {:.1} GiB beside the particles' {:.1} GiB, more than a run may take (80 % of the {:.1} GiB of memory available) or more cells than the grid can index (4.3e9); shrink [domain] to where the particles can go (the box is gridded whole, empty or not)",
+            bytes / 1024f64.powi(3),
+            need / 1024f64.powi(3),
+            have / 1024f64.powi(3)
+        )));
+    }
+    Ok(())
+}
+
 fn vect<const D: usize>(v: &[f64]) -> Vect<D> {
     Vect::<D>::from_iterator(v.iter().copied())
 }
@@ -62,9 +87,15 @@ pub fn build<const D: usize>(case: &Case) -> Result<Simulation<D>, RunError> {
     let estimate = geometry::estimate_count(&domain, case.spacing_m, kernel.re_max(), &regions);
     let need = estimate * bytes_per_particle(D);
     let have = available_memory_bytes();
+    check_cell_grid(
+        case,
+        kernel.re_max() + n.neighbour_skin * case.spacing_m,
+        need,
+        have,
+    )?;
     if need > 0.8 * have {
         return Err(RunError::Setup(format!(
-            "spacing {} m would create about {:.3e} particles needing about {:.1} GiB, more than the {:.1} GiB of memory available; use a coarser spacing",
+            "spacing {} m would create about {:.3e} particles needing about {:.1} GiB, more than a run may take (80 % of the {:.1} GiB of memory available); use a coarser spacing",
             case.spacing_m,
             estimate,
             need / 1024f64.powi(3),

@@ -261,6 +261,8 @@ fn cut(qu_pa: f64, pressure_pa: f64) -> (Column, Estimate) {
     let opts = RunOptions {
         out_dir: out,
         csv_every_s: None,
+        // The folder under the target directory is the test's own, rewritten each run.
+        overwrite: true,
     };
     let s = run(&c, &opts, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
     let (col, est) = (s.column.unwrap(), s.estimate.unwrap());
@@ -356,6 +358,8 @@ fn reduced_jet_cuts_as_deep_as_the_real_one() {
             out_dir: std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
                 .join(format!("jet-cutting-reduced-{jet_factor}")),
             csv_every_s: None,
+            // The folder under the target directory is the test's own, rewritten each run.
+            overwrite: true,
         };
         let s = run(&c, &opts, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
         let col = s.column.unwrap();
@@ -379,6 +383,8 @@ fn whole_process() -> (jetgrout::run::Summary, std::path::PathBuf) {
     let opts = RunOptions {
         out_dir: out.clone(),
         csv_every_s: None,
+        // The folder under the target directory is the test's own, rewritten each run.
+        overwrite: true,
     };
     let s = run(&c, &opts, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
     let col = s.column.as_ref().unwrap();
@@ -491,6 +497,8 @@ fn paper_case_starts_boring_in_3d() {
     let opts = RunOptions {
         out_dir: out.clone(),
         csv_every_s: None,
+        // The folder under the target directory is the test's own, rewritten each run.
+        overwrite: true,
     };
     let s = run(&c, &opts, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(s.status, "completed");
