@@ -3,6 +3,7 @@
 
 mod checker;
 mod column;
+mod limits;
 mod material;
 mod process;
 mod raw;
@@ -116,8 +117,8 @@ impl Case {
         let scheme = settings::read_scheme(&c, &raw.numerics, &materials)?;
         let numerics = settings::read_numerics(&c, &raw.numerics, scheme)?;
         let mut case = Case {
-            name: raw.name.unwrap_or_else(|| source_name.to_string()),
-            description: raw.description.unwrap_or_default(),
+            name: raw.name.clone().unwrap_or_else(|| source_name.to_string()),
+            description: raw.description.clone().unwrap_or_default(),
             dimension,
             spacing_m,
             end_time_s,
@@ -149,6 +150,7 @@ impl Case {
         if let Some(r) = &raw.reduction {
             reduction::read_reduction(&c, r, &mut case)?;
         }
+        limits::check_limits(&c, &raw, &case)?;
         Ok(case)
     }
 }

@@ -4,7 +4,7 @@
 use crate::model::{Case, Plane, RegionKind, RegionShape};
 use mps::Rheology;
 
-const GOOD: &str = r#"
+pub(super) const GOOD: &str = r#"
 dimension = 2
 spacing = "10 mm"
 end_time = 0.1
@@ -171,7 +171,7 @@ fn library_materials_need_no_table() {
     );
 }
 
-fn error_of(text: &str) -> String {
+pub(super) fn error_of(text: &str) -> String {
     Case::from_toml(text, "case.toml").unwrap_err().to_string()
 }
 
