@@ -40,6 +40,7 @@ pub fn run(quick: bool) -> Result<(), String> {
             csv_every_s: None,
             // The benchmark's own temporary folder.
             overwrite: true,
+            stop: None,
         };
         let s = runner::run(&case, &opts, &mut |_| {}).map_err(|e| e.to_string())?;
         println!(

@@ -1,18 +1,19 @@
 //! `jetgrout`: the command line. A thin front over the `jetgrout` and `mps` crates; every
-//! error is one message on stderr and exit code 2.
+//! error is one message on stderr and exit code 2 (3 for a run with unconverged solves, 130
+//! or 143 for one stopped by SIGINT or SIGTERM; docs/reliability.md).
 
 mod bench;
 mod plot;
+mod run;
 mod soil;
 
 use clap::{Parser, Subcommand};
-use indicatif::{ProgressBar, ProgressStyle};
 use jetgrout::cases;
 use jetgrout::guideline::{self, SoilParameters};
 use jetgrout::model::Case;
-use jetgrout::run::{Progress, RunOptions, Summary, run};
 use jetgrout::spray::Spray;
 use jetgrout::units::{self, Dimension};
+use run::{Failure, RunArgs, run_case};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -25,40 +26,6 @@ use std::process::ExitCode;
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
-}
-
-#[derive(clap::Args, Clone)]
-struct RunArgs {
-    /// Output directory (default: out/<case name>).
-    #[arg(long)]
-    out: Option<PathBuf>,
-    /// Write CSV frames every this many simulated seconds (overrides the case file).
-    #[arg(long, value_name = "SECONDS")]
-    csv_every: Option<f64>,
-    /// No progress bar.
-    #[arg(long)]
-    quiet: bool,
-    /// Replace an earlier run's outputs in the output directory: the files its manifest
-    /// (jetgrout-outputs.txt) lists are removed first; nothing else is touched.
-    #[arg(long)]
-    overwrite: bool,
-    /// Exit 0 even when some pressure or viscosity solve stopped short of its tolerance
-    /// (by default such a run ends with status "unconverged" and exit code 3).
-    #[arg(long)]
-    accept_unconverged: bool,
-}
-
-/// Why the command failed, and its exit code: 2 for bad input or a run that blew up, 3 for
-/// a run whose solves did not all converge.
-enum Failure {
-    Input(String),
-    Unconverged(String),
-}
-
-impl From<String> for Failure {
-    fn from(message: String) -> Self {
-        Failure::Input(message)
-    }
 }
 
 #[derive(Subcommand)]
@@ -210,13 +177,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     match execute(cli.command.unwrap_or(Command::Run {
         case: None,
-        args: RunArgs {
-            out: None,
-            csv_every: None,
-            quiet: false,
-            overwrite: false,
-            accept_unconverged: false,
-        },
+        args: RunArgs::default(),
     })) {
         Ok(()) => ExitCode::SUCCESS,
         Err(Failure::Input(message)) => {
@@ -226,6 +187,10 @@ fn main() -> ExitCode {
         Err(Failure::Unconverged(message)) => {
             eprintln!("error: {message}");
             ExitCode::from(3)
+        }
+        Err(Failure::Interrupted(message, code)) => {
+            eprintln!("{message}");
+            ExitCode::from(code)
         }
     }
 }
@@ -414,136 +379,4 @@ fn estimate(jet: &JetArgs, qu: &str, rod: &str, json: bool) -> Result<(), String
         );
     }
     Ok(())
-}
-
-/// The case's `name` as the folder under out/ that a run without `--out` writes to: one plain
-/// path component, so that a run never writes outside out/.
-fn plain_folder_name(name: &str) -> Result<&str, String> {
-    let plain = !name.is_empty()
-        && name != "."
-        && name != ".."
-        && !name
-            .chars()
-            .any(|c| matches!(c, '/' | '\\' | ':') || c.is_control());
-    if plain {
-        Ok(name)
-    } else {
-        Err(format!(
-            "the case's `name` = {name:?} is not a plain folder name, and a run without --out writes to out/<name>; use a name without '/', '\\', ':' or '..', or pass --out"
-        ))
-    }
-}
-
-fn run_case(case: &Case, args: &RunArgs) -> Result<(), Failure> {
-    let out = match &args.out {
-        Some(out) => out.clone(),
-        None => PathBuf::from("out").join(plain_folder_name(&case.name)?),
-    };
-    jetgrout::run::check_output_folder(&out, args.overwrite).map_err(|e| e.to_string())?;
-    for w in &case.warnings {
-        eprintln!("warning: {w}");
-    }
-    if !case.numerics_overrides.is_empty() {
-        eprintln!(
-            "numerics: the {} scheme, with [numerics] overriding {}",
-            case.scheme.name(),
-            case.numerics_overrides.join(", ")
-        );
-    }
-    if let Some(r) = &case.reduction {
-        eprintln!(
-            "reduced model: jets {} times wider and slower (same momentum flux), time {} times shorter (same paths)",
-            r.jet_factor, r.time_factor
-        );
-    }
-    if let Some(s) = args.csv_every
-        && !(s > 0.0 && s.is_finite())
-    {
-        return Err(format!("--csv-every must be a positive number of seconds, got {s}").into());
-    }
-    let opts = RunOptions {
-        out_dir: out.clone(),
-        csv_every_s: args.csv_every,
-        overwrite: args.overwrite,
-    };
-    let bar = if args.quiet {
-        ProgressBar::hidden()
-    } else {
-        ProgressBar::new(1000)
-    };
-    bar.set_style(
-        ProgressStyle::with_template("{spinner} [{elapsed_precise}] {wide_bar} {msg} ETA {eta}")
-            .map_err(|e| e.to_string())?,
-    );
-    let mut update = |p: &Progress| {
-        bar.set_position((1000.0 * p.time_s / p.end_time_s) as u64);
-        bar.set_message(format!(
-            "t = {:.4}/{} s, step {}, CG {}",
-            p.time_s, p.end_time_s, p.step, p.cg_iterations
-        ));
-    };
-    let result = run(case, &opts, &mut update);
-    bar.finish_and_clear();
-    let summary: Summary = result.map_err(|e| e.to_string())?;
-    if !args.quiet {
-        println!(
-            "{}: {} particles ({} fluid), {} steps to t = {:.4} s in {:.1} s: {:.3e} particle-steps/s, CG mean {:.1} / max {} iterations; {} emitted, {} removed; outputs in {}",
-            summary.case,
-            summary.particles,
-            summary.fluid_particles,
-            summary.steps,
-            summary.simulated_time_s,
-            summary.wall_time_s,
-            summary.particle_steps_per_s,
-            summary.mean_cg_iterations,
-            summary.max_cg_iterations,
-            summary.emitted_particles,
-            summary.removed_particles,
-            out.display()
-        );
-    }
-    if let Some(c) = &summary.column {
-        println!(
-            "soilcrete column: largest diameter {:.3} m (mean {:.3} m), height {:.3} m, volume {:.4} m{}, {} particles",
-            c.column_diameter_m,
-            c.mean_diameter_m,
-            c.column_height_m,
-            c.volume_m3,
-            if summary.dimension == 3 {
-                "³"
-            } else {
-                "² per metre"
-            },
-            c.soilcrete_particles
-        );
-    }
-    if let Some(e) = &summary.estimate {
-        println!(
-            "analytical estimate: jet {:.1} m/s from {:.2} mm, τy {:.1} kPa: reach {:.3} m, column diameter {:.3} m",
-            e.jet_velocity_m_per_s,
-            e.nozzle_diameter_mm,
-            e.yield_value_pa / 1e3,
-            e.reach_m,
-            e.column_diameter_m
-        );
-    }
-    match &summary.first_unconverged {
-        Some(u) if !args.accept_unconverged => Err(Failure::Unconverged(format!(
-            "{} solves in {} steps stopped short of their tolerance, the first at step {} (t = {:.6} s): the {} solve, at relative residual {:.3e} after {} iterations; the outputs in {} are complete but may be wrong (status \"unconverged\" in summary.json); {}, or pass --accept-unconverged",
-            summary.unconverged_solves,
-            summary.steps,
-            u.step,
-            u.time_s,
-            u.solve,
-            u.relative_residual,
-            u.iterations,
-            out.display(),
-            if u.solve == "pressure" {
-                "raise [numerics] ppe_max_iterations or ppe_tolerance"
-            } else {
-                "shorten [time] max_step"
-            }
-        ))),
-        _ => Ok(()),
-    }
 }

@@ -381,3 +381,50 @@ fn a_domain_too_large_for_the_cell_grid_is_refused() {
     assert!(error.contains("[domain] spans 3.46"), "{e}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// SIGINT and SIGTERM stop a run after its step: it writes `final.csv` and `summary.json`
+/// with status "interrupted", says so, and exits 130 or 143.
+#[test]
+fn a_signal_stops_the_run_with_its_final_outputs() {
+    let (dir, _) = short_case("signal", "tank");
+    for (signal, code) in [("-INT", 130), ("-TERM", 143)] {
+        let out = dir.join(&signal[1..]);
+        let mut child = Command::new(env!("CARGO_BIN_EXE_jetgrout"))
+            .args([
+                "demo",
+                "dam-break",
+                "--out",
+                out.to_str().unwrap(),
+                "--quiet",
+            ])
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        // Once the second frame is listed the run is well under way.
+        let listed =
+            || std::fs::read_to_string(out.join("jetgrout-outputs.txt")).unwrap_or_default();
+        while !listed().contains("vtk/frame_00002.vtu") {
+            let ended = child.try_wait().unwrap();
+            assert!(
+                ended.is_none(),
+                "the run ended before it was signalled: {ended:?}"
+            );
+            std::thread::sleep(std::time::Duration::from_millis(50));
+        }
+        let kill = Command::new("kill")
+            .args([signal, &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(kill.success());
+        let o = child.wait_with_output().unwrap();
+        assert_eq!(o.status.code(), Some(code), "{}", stderr(&o));
+        assert!(stderr(&o).contains("interrupted at step"), "{}", stderr(&o));
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap())
+                .unwrap();
+        assert_eq!(v["status"], "interrupted");
+        assert!(v["simulated_time_s"].as_f64().unwrap() < 1.0);
+        assert!(out.join("final.csv").is_file());
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -20,6 +20,8 @@ use mps::io::csv;
 use outputs::{Outputs, frame, io_err, soilcrete_field};
 use serde::Serialize;
 use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 #[derive(Debug, thiserror::Error)]
@@ -42,6 +44,9 @@ pub struct RunOptions {
     pub csv_every_s: Option<f64>,
     /// Replace the files of an earlier run in `out_dir` (those its manifest lists).
     pub overwrite: bool,
+    /// Set from elsewhere (a signal handler) to stop the run after its current step: it
+    /// then writes its final outputs with status `"interrupted"`.
+    pub stop: Option<Arc<AtomicBool>>,
 }
 
 /// What the progress display gets after each step.
@@ -71,8 +76,8 @@ pub struct Summary {
     /// The named numerics scheme, and the `[numerics]` keys the case overrode.
     pub scheme: Scheme,
     pub numerics_overrides: Vec<String>,
-    /// `"completed"`, `"unconverged"` (some solve stopped short of its tolerance) or
-    /// `"blew up"`.
+    /// `"completed"`, `"unconverged"` (some solve stopped short of its tolerance),
+    /// `"interrupted"` (stopped through [`RunOptions::stop`]) or `"blew up"`.
     pub status: String,
     pub error: Option<String>,
     pub particles: usize,
@@ -166,6 +171,7 @@ fn run_dim<const D: usize>(
     let eps = 1e-12 * case.end_time_s;
     let mut failure = None;
     let mut first_unconverged = None;
+    let mut interrupted = false;
     // Steps land on output times, so the output schedule changes the run; writing frames
     // at the first step past their time instead waits for a stable viscoplastic scheme
     // (docs/validation.md, dam break).
@@ -182,6 +188,14 @@ fn run_dim<const D: usize>(
             next_csv += every;
         }
         if t + eps >= case.end_time_s {
+            break;
+        }
+        if opts
+            .stop
+            .as_ref()
+            .is_some_and(|s| s.load(Ordering::Relaxed))
+        {
+            interrupted = true;
             break;
         }
         let mut target = next_vtk.min(case.end_time_s);
@@ -274,6 +288,8 @@ fn run_dim<const D: usize>(
         numerics_overrides: case.numerics_overrides.clone(),
         status: if failure.is_some() {
             "blew up".into()
+        } else if interrupted {
+            "interrupted".into()
         } else if unconverged > 0 {
             "unconverged".into()
         } else {

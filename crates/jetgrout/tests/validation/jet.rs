@@ -263,6 +263,7 @@ fn cut(qu_pa: f64, pressure_pa: f64) -> (Column, Estimate) {
         csv_every_s: None,
         // The folder under the target directory is the test's own, rewritten each run.
         overwrite: true,
+        stop: None,
     };
     let s = run(&c, &opts, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
     let (col, est) = (s.column.unwrap(), s.estimate.unwrap());
@@ -360,6 +361,7 @@ fn reduced_jet_cuts_as_deep_as_the_real_one() {
             csv_every_s: None,
             // The folder under the target directory is the test's own, rewritten each run.
             overwrite: true,
+            stop: None,
         };
         let s = run(&c, &opts, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
         let col = s.column.unwrap();
@@ -385,6 +387,7 @@ fn whole_process() -> (jetgrout::run::Summary, std::path::PathBuf) {
         csv_every_s: None,
         // The folder under the target directory is the test's own, rewritten each run.
         overwrite: true,
+        stop: None,
     };
     let s = run(&c, &opts, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
     let col = s.column.as_ref().unwrap();
@@ -499,6 +502,7 @@ fn paper_case_starts_boring_in_3d() {
         csv_every_s: None,
         // The folder under the target directory is the test's own, rewritten each run.
         overwrite: true,
+        stop: None,
     };
     let s = run(&c, &opts, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(s.status, "completed");
