@@ -27,11 +27,22 @@ pub trait SpdMatrix: Sync {
 /// every solve, do not depend on the thread count.
 const CHUNK: usize = 2048;
 
+/// Vectors shorter than this are swept by the calling thread alone: their few microseconds
+/// of work cost less than waking another thread (docs/performance.md). The sweep keeps the
+/// same chunks, so the sums do not change.
+const SERIAL_BELOW: usize = 32_768;
+
+/// The smallest number of chunks a parallel sweep of `n` entries hands one thread.
+fn min_chunks(n: usize) -> usize {
+    if n < SERIAL_BELOW { usize::MAX } else { 1 }
+}
+
 /// Deterministic parallel dot product.
 pub fn dot(a: &[f64], b: &[f64]) -> f64 {
     let partial: Vec<f64> = a
         .par_chunks(CHUNK)
         .zip(b.par_chunks(CHUNK))
+        .with_min_len(min_chunks(a.len()))
         .map(|(x, y)| x.iter().zip(y).map(|(p, q)| p * q).sum::<f64>())
         .collect();
     partial.iter().sum()
@@ -91,15 +102,18 @@ impl Pcg {
             v.resize(n, 0.0);
         }
         a.mul(x, &mut self.q);
+        let min = min_chunks(n).saturating_mul(CHUNK);
         self.r
             .par_iter_mut()
             .zip(b)
             .zip(&self.q)
+            .with_min_len(min)
             .for_each(|((r, b), q)| *r = b - q);
         let precondition = |z: &mut [f64], r: &[f64], d: &[f64]| {
             z.par_iter_mut()
                 .zip(r)
                 .zip(d)
+                .with_min_len(min)
                 .for_each(|((z, r), d)| *z = r * d);
         };
         precondition(&mut self.z, &self.r, &self.inv_diag);
@@ -119,6 +133,7 @@ impl Pcg {
             self.p
                 .par_iter_mut()
                 .zip(&self.z)
+                .with_min_len(min)
                 .for_each(|(p, z)| *p = z + beta * *p);
             rel = rr.sqrt() / bnorm;
             it += 1;
@@ -141,6 +156,7 @@ impl Pcg {
             .zip(self.p.par_chunks(CHUNK))
             .zip(self.q.par_chunks(CHUNK))
             .zip(self.inv_diag.par_chunks(CHUNK))
+            .with_min_len(min_chunks(self.q.len()))
             .map(|(((((x, r), z), p), q), d)| {
                 let (mut rz, mut rr) = (0.0, 0.0);
                 for k in 0..x.len() {
