@@ -50,13 +50,13 @@ enum Command {
     /// Soil bi-viscosity parameters from the unconfined compressive strength (the guideline).
     Params {
         /// Unconfined compressive strength qu, e.g. "60kPa" (a plain number is in Pa).
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         qu: String,
         /// Yield parameter Cy.
         #[arg(long, default_value_t = guideline::YIELD_PARAMETER)]
         yield_parameter: f64,
         /// Critical shear rate γ̇c, e.g. "3.54e-4" (1/s) or "0.02124 1/min".
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         critical_shear_rate: Option<String>,
         /// One JSON object on stdout instead of a table.
         #[arg(long)]
@@ -72,7 +72,7 @@ enum Command {
     /// Reverse fitting: the yield value (ηp following Eq. 8) whose virtual UCT gives qu.
     Fit {
         /// The target unconfined compressive strength, e.g. "60 kPa".
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         qu: String,
         #[command(flatten)]
         args: soil::UctArgs,
@@ -82,10 +82,10 @@ enum Command {
         #[command(flatten)]
         soil: soil::SoilArgs,
         /// yield-parameter, critical-shear-rate or plastic-viscosity.
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         parameter: String,
         /// Comma-separated values, e.g. "4.2e-4,4.4e-4,3.8e-4".
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         values: String,
         #[command(flatten)]
         args: soil::UctArgs,
@@ -103,10 +103,10 @@ enum Command {
         #[command(flatten)]
         jet: JetArgs,
         /// Unconfined compressive strength of the soil (the yield value is qu/2).
-        #[arg(long)]
+        #[arg(long, allow_hyphen_values = true)]
         qu: String,
         /// Rod diameter, added to twice the reach for the column diameter.
-        #[arg(long, default_value = "0 m")]
+        #[arg(long, allow_hyphen_values = true, default_value = "0 m")]
         rod_diameter: String,
         /// One JSON object on stdout instead of text.
         #[arg(long)]
@@ -126,16 +126,16 @@ enum Command {
 #[derive(clap::Args, Clone)]
 struct JetArgs {
     /// Pump (jet) pressure, e.g. "18 MPa".
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     pressure: String,
     /// Density of the jetted fluid, e.g. "1500 kg/m3" (a plain number is kg/m³).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     density: String,
     /// Total flow, e.g. "90 L/min".
-    #[arg(long, conflicts_with = "nozzle_diameter")]
+    #[arg(long, allow_hyphen_values = true, conflicts_with = "nozzle_diameter")]
     flow: Option<String>,
     /// Diameter of each nozzle, e.g. "3.5 mm" (instead of --flow).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     nozzle_diameter: Option<String>,
     /// Number of nozzles.
     #[arg(long, default_value_t = 1)]

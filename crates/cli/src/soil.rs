@@ -17,36 +17,36 @@ use std::time::Instant;
 #[derive(clap::Args, Clone)]
 pub struct UctArgs {
     /// Axial strain rate, e.g. "1.45 %/min" or "2.4e-4" (1/s).
-    #[arg(long, default_value = "1.45 %/min")]
+    #[arg(long, allow_hyphen_values = true, default_value = "1.45 %/min")]
     strain_rate: String,
     /// Particle spacing, e.g. "5 mm".
-    #[arg(long, default_value = "5 mm")]
+    #[arg(long, allow_hyphen_values = true, default_value = "5 mm")]
     spacing: String,
     /// Largest strain of one time step, e.g. "0.05 %".
-    #[arg(long, default_value = "0.05 %")]
+    #[arg(long, allow_hyphen_values = true, default_value = "0.05 %")]
     strain_per_step: String,
     /// Strain over which the platen comes up to speed from rest, e.g. "0.1 %" ("0": full
     /// speed from the first step).
-    #[arg(long, default_value = "0.1 %")]
+    #[arg(long, allow_hyphen_values = true, default_value = "0.1 %")]
     ramp_strain: String,
     /// Specimen diameter (width in 2D).
-    #[arg(long, default_value = "50 mm")]
+    #[arg(long, allow_hyphen_values = true, default_value = "50 mm")]
     diameter: String,
     /// Specimen height.
-    #[arg(long, default_value = "100 mm")]
+    #[arg(long, allow_hyphen_values = true, default_value = "100 mm")]
     height: String,
     /// 3 (cylinder) or 2 (plane strain).
     #[arg(long, default_value_t = 3)]
     dimension: usize,
     /// Shear-rate invariant of the rheology: tresca or von-mises.
-    #[arg(long, default_value = "tresca")]
+    #[arg(long, allow_hyphen_values = true, default_value = "tresca")]
     invariant: String,
     /// Viscous operator: stress (∇·(2ηD), verified) or laplacian (η∇²u, which carries too
     /// little in 3D; kept for comparison).
-    #[arg(long, default_value = "stress")]
+    #[arg(long, allow_hyphen_values = true, default_value = "stress")]
     viscous_form: String,
     /// Soil density, e.g. "1600 kg/m3".
-    #[arg(long, default_value = "1600 kg/m3")]
+    #[arg(long, allow_hyphen_values = true, default_value = "1600 kg/m3")]
     density: String,
     /// Output directory.
     #[arg(long)]
@@ -129,19 +129,19 @@ impl UctArgs {
 #[derive(clap::Args, Clone)]
 pub struct SoilArgs {
     /// Unconfined compressive strength: the guideline's parameters (τy = qu/2).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     qu: Option<String>,
     /// Yield value τy (instead of --qu).
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     yield_value: Option<String>,
     /// Plastic viscosity ηp (with --yield-value), e.g. "17000 Pa s".
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     plastic_viscosity: Option<String>,
     /// Yield parameter Cy.
     #[arg(long, default_value_t = guideline::YIELD_PARAMETER)]
     yield_parameter: f64,
     /// Critical shear rate γ̇c (with --qu), e.g. "3.54e-4".
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true)]
     critical_shear_rate: Option<String>,
 }
 

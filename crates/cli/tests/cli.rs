@@ -113,6 +113,11 @@ fn process_demo_reports_the_rod() {
 fn bad_values_give_one_message_and_exit_code_2() {
     for (args, expected) in [
         (vec!["params", "--qu=-3kPa"], "--qu must be positive"),
+        (vec!["params", "--qu", "-5kPa"], "--qu must be positive"),
+        (
+            vec!["params", "--qu", "60kPa", "--yield-parameter", "0"],
+            "yield parameter (Cy)",
+        ),
         (vec!["uct", "--qu", "200MPa"], "above 100 MPa"),
         (vec!["fit", "--qu", "60"], "has no unit and would be 60 Pa"),
         (
@@ -245,6 +250,27 @@ fn short_case(test: &str, name: &str) -> (std::path::PathBuf, std::path::PathBuf
     (dir, case)
 }
 
+/// `jetgrout run CASE --out OUT --quiet` with `extra` flags.
+fn run_into(case: &std::path::Path, out: &std::path::Path, extra: &[&str]) -> Output {
+    let base = [
+        "run",
+        case.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ];
+    jetgrout(&[&base[..], extra].concat())
+}
+
+/// The `error:` line of a command's stderr (after its notes and warnings).
+fn error_line(o: &Output) -> String {
+    let e = stderr(o);
+    e.lines()
+        .find(|l| l.starts_with("error:"))
+        .unwrap_or_else(|| panic!("no error line in {e}"))
+        .to_string()
+}
+
 /// A run into a folder that holds an earlier run's outputs is refused with one line that
 /// names `--overwrite`, and exit 2; with `--overwrite` it replaces that run's files and
 /// keeps the one the user put there.
@@ -325,34 +351,19 @@ fn unconverged_solves_exit_3_unless_accepted() {
     )
     .unwrap();
     let out = dir.join("out");
-    let o = jetgrout(&[
-        "run",
-        case.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
+    let o = run_into(&case, &out, &[]);
     assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
-    let e = stderr(&o);
-    let error = e.lines().find(|l| l.starts_with("error:")).unwrap();
+    let error = error_line(&o);
     assert!(
         error.contains("at step 1 ") && error.contains("pressure solve, at relative residual"),
-        "{e}"
+        "{error}"
     );
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(v["status"], "unconverged");
     assert_eq!(v["first_unconverged"]["step"], 1);
     assert!(out.join("final.csv").is_file());
-    let accepted = jetgrout(&[
-        "run",
-        case.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-        "--overwrite",
-        "--accept-unconverged",
-    ]);
+    let accepted = run_into(&case, &out, &["--overwrite", "--accept-unconverged"]);
     assert!(accepted.status.success(), "{}", stderr(&accepted));
     std::fs::remove_dir_all(&dir).ok();
 }
@@ -367,18 +378,10 @@ fn a_domain_too_large_for_the_cell_grid_is_refused() {
         "min = [\"-1000 km\", \"-1000 km\"]\nmax = [\"1000 km\", \"1000 km\"]",
     );
     std::fs::write(&case, text).unwrap();
-    let out = dir.join("out");
-    let o = jetgrout(&[
-        "run",
-        case.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
+    let o = run_into(&case, &dir.join("out"), &[]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    let e = stderr(&o);
-    let error = e.lines().find(|l| l.starts_with("error:")).unwrap();
-    assert!(error.contains("[domain] spans 3.46"), "{e}");
+    let error = error_line(&o);
+    assert!(error.contains("[domain] spans 3.46"), "{error}");
     std::fs::remove_dir_all(&dir).ok();
 }
 

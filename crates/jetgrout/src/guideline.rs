@@ -50,6 +50,13 @@ impl SoilParameters {
                 value: critical_shear_rate_per_s,
             });
         }
+        // Checked here, before ηp = 2 Cy τy / γ̇c, so that a zero Cy is named, not the ηp it gives.
+        if !(yield_parameter.is_finite() && yield_parameter > 0.0) {
+            return Err(RheologyError::NotPositive {
+                name: "yield parameter (Cy)",
+                value: yield_parameter,
+            });
+        }
         let eta = 2.0 * yield_parameter * tau / critical_shear_rate_per_s;
         let law = Rheology::bingham(tau, eta, yield_parameter)?;
         Ok(Self::of(qu_pa, &law))

@@ -8,28 +8,8 @@
 //! chains of additions in flight and one index read a block.
 
 use super::SpdMatrix;
-use super::csr::BLOCK;
+use super::csr::{BLOCK, Chunk};
 use rayon::prelude::*;
-
-/// The block rows `b · BLOCK ..` of a [`BlockCsr`].
-#[derive(Clone, Debug, Default)]
-struct Chunk {
-    /// `row_start[k]..row_start[k + 1]` indexes `col` for block row `k`.
-    row_start: Vec<u32>,
-    /// The block column of each block.
-    col: Vec<u32>,
-    /// D × D values a block, row-major.
-    val: Vec<f64>,
-}
-
-impl Chunk {
-    fn clear(&mut self) {
-        self.row_start.clear();
-        self.row_start.push(0);
-        self.col.clear();
-        self.val.clear();
-    }
-}
 
 /// A square matrix of `items` × `items` blocks of D × D, stored as chunks of `BLOCK` block
 /// rows; each chunk is assembled and multiplied by one parallel work item, and its buffers

@@ -8,16 +8,18 @@ use rayon::prelude::*;
 /// rows evenly; the products' sums are row by row, so this size leaves every bit unchanged.
 pub(super) const BLOCK: usize = 512;
 
-/// The rows `b · BLOCK ..` of a [`Csr`] matrix, in compressed-sparse-row form.
+/// The rows `b · BLOCK ..` of a [`Csr`] matrix in compressed-sparse-row form (of a
+/// [`super::BlockCsr`], its block rows, a column and D × D values a block).
 #[derive(Clone, Debug, Default)]
-struct Chunk {
-    row_start: Vec<u32>,
-    col: Vec<u32>,
-    val: Vec<f64>,
+pub(super) struct Chunk {
+    /// `row_start[k]..row_start[k + 1]` indexes `col` for row `k`.
+    pub(super) row_start: Vec<u32>,
+    pub(super) col: Vec<u32>,
+    pub(super) val: Vec<f64>,
 }
 
 impl Chunk {
-    fn clear(&mut self) {
+    pub(super) fn clear(&mut self) {
         self.row_start.clear();
         self.row_start.push(0);
         self.col.clear();
