@@ -116,9 +116,12 @@ enum Command {
     Plot(plot::PlotArgs),
     /// Measure particle-steps per second and PPE iterations on the dam-break cases.
     Bench {
-        /// Only the smallest case of each dimension, few steps (a smoke test).
+        /// Only the coarsest cases, few steps (a smoke test).
         #[arg(long)]
         quick: bool,
+        /// One JSON object a case, with the keys of summary.json.
+        #[arg(long)]
+        json: bool,
     },
 }
 
@@ -235,7 +238,7 @@ fn execute(command: Command) -> Result<(), Failure> {
             print!("{text}");
             Ok(())
         }
-        Command::Bench { quick } => bench::run(quick),
+        Command::Bench { quick, json } => bench::run(quick, json),
         Command::Plot(a) => plot::plot(&a),
         Command::Uct { soil, args } => soil::run_uct(&soil, &args),
         Command::Spray { jet, json } => spray(&jet, json),

@@ -431,3 +431,41 @@ fn a_signal_stops_the_run_with_its_final_outputs() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `bench --quick --json` prints one object a case with the keys of summary.json, from
+/// runs that took steps.
+#[test]
+fn bench_json_has_the_summary_keys() {
+    let o = jetgrout(&["bench", "--quick", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let rows: Vec<serde_json::Value> = serde_json::from_slice(&o.stdout).unwrap();
+    let cases: Vec<&str> = rows.iter().map(|r| r["case"].as_str().unwrap()).collect();
+    assert_eq!(
+        cases,
+        [
+            "dam-break",
+            "dam-break-3d",
+            "three-materials-3d",
+            "jet-grouting",
+            "uct-60kPa"
+        ]
+    );
+    for r in &rows {
+        for key in [
+            "spacing_m",
+            "particle_steps_per_s",
+            "mean_cg_iterations",
+            "simulated_s_per_wall_s",
+        ] {
+            assert!(r[key].as_f64().unwrap() > 0.0, "{key} in {r}");
+        }
+        for key in [
+            "particles",
+            "steps",
+            "max_cg_iterations",
+            "max_viscosity_iterations",
+        ] {
+            assert!(r[key].as_u64().is_some(), "{key} in {r}");
+        }
+    }
+}

@@ -117,6 +117,7 @@ pub struct UctResult {
     pub max_viscosity_iterations: usize,
     pub mean_viscosity_iterations: f64,
     pub mean_pressure_iterations: f64,
+    pub max_pressure_iterations: usize,
 }
 
 #[derive(Debug, thiserror::Error, PartialEq)]
@@ -326,7 +327,7 @@ fn run_in<const D: usize>(
         bottom_stress_pa: 0.0,
     }];
     let (mut peak, mut at_peak) = (f64::NEG_INFINITY, 0.0);
-    let (mut visc_sum, mut visc_max, mut ppe_sum) = (0usize, 0usize, 0usize);
+    let (mut visc_sum, mut visc_max, mut ppe_sum, mut ppe_max) = (0usize, 0usize, 0usize, 0usize);
     let dt = s.strain_per_step / s.strain_rate_per_s;
     let stop = loop {
         let strain_now = (s.height_m - sim.bodies[TOP as usize].centre_m[D - 1]) / s.height_m;
@@ -340,6 +341,7 @@ fn run_in<const D: usize>(
         visc_sum += v;
         visc_max = visc_max.max(v);
         ppe_sum += report.pressure.iterations;
+        ppe_max = ppe_max.max(report.pressure.iterations);
         let strain = (s.height_m - sim.bodies[TOP as usize].centre_m[D - 1]) / s.height_m;
         let area = area0 / (1.0 - strain);
         let axial = |b: u16| sim.bodies[b as usize].force_n()[D - 1];
@@ -377,6 +379,7 @@ fn run_in<const D: usize>(
         max_viscosity_iterations: visc_max,
         mean_viscosity_iterations: visc_sum as f64 / steps as f64,
         mean_pressure_iterations: ppe_sum as f64 / steps as f64,
+        max_pressure_iterations: ppe_max,
     })
 }
 
