@@ -92,7 +92,7 @@ pub fn check(dir: &Path, overwrite: bool) -> Result<(), RunError> {
 
 fn in_use(dir: &Path, what: &str) -> RunError {
     RunError::FolderInUse(format!(
-        "the output folder {} holds {what}; pass --overwrite to replace that run's files (nothing else in the folder is touched), or choose another --out",
+        "the output folder {} holds {what}; pass --overwrite to replace that run's files (nothing else in the folder is touched; for the default case: jetgrout run --overwrite), or choose another --out",
         dir.display()
     ))
 }
