@@ -144,7 +144,8 @@ impl Case {
             column,
             reduction: None,
         };
-        if let Some(w) = warnings::surface_tension_warning(source_name, &case) {
+        let in_file = |name: &str| raw.materials.contains_key(name);
+        if let Some(w) = warnings::surface_tension_warning(source_name, &case, in_file) {
             case.warnings.push(w);
         }
         if let Some(r) = &raw.reduction {

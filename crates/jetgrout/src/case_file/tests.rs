@@ -97,6 +97,14 @@ fn surface_tension_without_the_corrected_gradient_is_warned_about() {
     let c = Case::from_toml(&incremental, "c.toml").unwrap();
     assert_eq!(c.warnings.len(), 1);
     assert!(c.warnings[0].contains("incremental"));
+    // The library's water carries a surface tension the user never set: no warning.
+    let library = GOOD.replace(
+        "[materials.water]\ndensity = 1000\nviscosity = \"1 mPa s\"\n",
+        "",
+    );
+    let c = Case::from_toml(&library, "c.toml").unwrap();
+    assert!(c.materials.iter().any(|m| m.surface_tension_n_per_m > 0.0));
+    assert!(c.warnings.is_empty(), "{:?}", c.warnings);
 }
 
 #[test]

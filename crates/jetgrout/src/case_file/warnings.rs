@@ -25,13 +25,19 @@ pub(super) fn yield_parameter_warnings(
         .collect()
 }
 
-/// Surface tension set where the pressure solver does not apply it: with the incremental
-/// scheme, or with the minimum-pressure gradient.
-pub(super) fn surface_tension_warning(source_name: &str, case: &Case) -> Option<String> {
+/// Surface tension set in the case file where the pressure solver does not apply it: with
+/// the incremental scheme, or with the minimum-pressure gradient. A library material named
+/// by a region (`set_in_file` false for it) carries its own surface tension, which the user
+/// did not set, so it is not warned about (docs/reliability.md).
+pub(super) fn surface_tension_warning(
+    source_name: &str,
+    case: &Case,
+    set_in_file: impl Fn(&str) -> bool,
+) -> Option<String> {
     let m = case
         .materials
         .iter()
-        .find(|m| m.surface_tension_n_per_m > 0.0)?;
+        .find(|m| m.surface_tension_n_per_m > 0.0 && set_in_file(&m.name))?;
     let why = if case.numerics.incremental_pressure {
         "the incremental pressure scheme does not apply it"
     } else if !case.numerics.corrected_gradient {
