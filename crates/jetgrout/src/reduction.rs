@@ -147,10 +147,9 @@ flow = 0.5425
     #[test]
     fn warns_when_the_reduced_jet_is_too_slow_and_refuses_one_that_cannot_cut() {
         // 155 m/s slurry: ρv²/2 = 18 MPa; over 4 τy = 120 kPa up to F_j ≈ 12.2.
-        // The library materials' surface tension draws one warning of its own.
+        // The library materials' surface tension, which the case does not set, draws none.
         let fast = case("[reduction]\njet = 10");
-        assert_eq!(fast.warnings.len(), 1, "{:?}", fast.warnings);
-        assert!(fast.warnings[0].contains("surface_tension"));
+        assert!(fast.warnings.is_empty(), "{:?}", fast.warnings);
         let slow = case("[reduction]\njet = 15");
         assert!(
             slow.warnings.iter().any(|w| w.contains("reduction.jet")),
