@@ -189,11 +189,16 @@ impl<const D: usize> Neighbours<D> {
         &self.list[self.start[i] as usize..self.start[i + 1] as usize]
     }
 
+    /// Whether the shorter list is kept: only when the smaller radius is smaller.
+    fn has_inner(&self) -> bool {
+        self.inner_radius < self.radius
+    }
+
     /// The listed neighbours of `i` that may lie within `re`: the shorter list when `re` is
     /// at most the smaller radius, else the whole list; both in the same order.
     #[inline(always)]
     pub fn within(&self, i: usize, re: f64) -> &[u32] {
-        if re + self.skin <= self.inner_radius {
+        if self.has_inner() && re + self.skin <= self.inner_radius {
             &self.inner_list[self.inner_start[i] as usize..self.inner_start[i + 1] as usize]
         } else {
             self.of(i)
@@ -241,6 +246,7 @@ impl<const D: usize> Neighbours<D> {
             self.radius * self.radius,
             self.inner_radius * self.inner_radius,
         );
+        let inner_kept = self.has_inner();
         let grid = &self.grid;
         let chunks: Vec<[(Vec<u32>, Vec<u32>); 2]> = (0..positions.len())
             .collect::<Vec<_>>()
@@ -256,7 +262,7 @@ impl<const D: usize> Neighbours<D> {
                             let d2 = domain.delta(pi, &positions[j as usize]).norm_squared();
                             if j as usize != i && d2 < r2 {
                                 all.1.push(j);
-                                if d2 < inner2 {
+                                if inner_kept && d2 < inner2 {
                                     inner.1.push(j);
                                 }
                             }
@@ -339,6 +345,11 @@ mod tests {
             assert_eq!(n.within(i, 0.05), inner.as_slice(), "particle {i}");
             assert_eq!(n.within(i, 0.06), n.of(i), "particle {i}");
         }
+        // With equal radii no shorter list is kept, and every operator walks the whole one.
+        let mut same = Neighbours::<2>::new(0.08, 0.08, 0.02);
+        same.ensure(&domain, &pos, &kinds);
+        assert!(same.inner_list.is_empty());
+        assert_eq!(same.within(7, 0.08), same.of(7));
         // Unmoved particles keep the list.
         assert!(!n.ensure(&domain, &pos, &kinds));
     }

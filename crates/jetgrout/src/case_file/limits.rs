@@ -9,6 +9,7 @@ use crate::model::{Case, RegionKind, RegionShape};
 
 pub(super) fn check_limits(c: &Checker, raw: &RawCase, case: &Case) -> Result<(), CaseError> {
     let (lo, hi) = (&case.domain_min, &case.domain_max);
+    let limit = case.numerics.max_velocity_m_per_s;
     // The case's nozzles, stages and regions are the file's, one for one, in its order.
     for (k, (n, raw_n)) in case.nozzles.iter().zip(&raw.nozzles).enumerate() {
         let r = raw_n.get_ref();
@@ -24,12 +25,7 @@ pub(super) fn check_limits(c: &Checker, raw: &RawCase, case: &Case) -> Result<()
                 ),
             );
         }
-    }
-    let limit = case.numerics.max_velocity_m_per_s;
-    let too_fast = |v: f64| v > limit;
-    for (k, (n, raw_n)) in case.nozzles.iter().zip(&raw.nozzles).enumerate() {
-        if too_fast(n.speed_m_per_s) {
-            let r = raw_n.get_ref();
+        if n.speed_m_per_s > limit {
             let (key, span) = match (&r.speed, &r.pressure) {
                 (Some(s), _) => ("speed", s.span()),
                 (_, Some(p)) => ("pressure", p.span()),
@@ -44,7 +40,7 @@ pub(super) fn check_limits(c: &Checker, raw: &RawCase, case: &Case) -> Result<()
     }
     for (k, (s, raw_s)) in case.stages.iter().zip(&raw.stages).enumerate() {
         if let Some(spray) = &s.spray
-            && too_fast(spray.speed_m_per_s)
+            && spray.speed_m_per_s > limit
         {
             let r = raw_s.get_ref();
             let span = r.pressure.as_ref().map_or(r.duration.span(), |p| p.span());

@@ -33,17 +33,10 @@ impl Folder {
     /// without it the run is refused. A folder with a run's outputs but no manifest is
     /// refused without `overwrite`, and with it written over, removing nothing.
     pub(super) fn take(dir: &Path, overwrite: bool) -> Result<Self, RunError> {
+        check(dir, overwrite)?;
         let manifest = dir.join(MANIFEST);
         if manifest.is_file() {
-            if !overwrite {
-                return Err(in_use(
-                    dir,
-                    "the outputs of an earlier run (see its jetgrout-outputs.txt)",
-                ));
-            }
             remove_listed(dir, &manifest)?;
-        } else if !overwrite && let Some(f) = KNOWN_OUTPUTS.iter().find(|f| dir.join(f).is_file()) {
-            return Err(in_use(dir, &format!("another run's {f}")));
         }
         std::fs::create_dir_all(dir).map_err(super::outputs::io_err(dir))?;
         let header = "# Files written by the jetgrout run in this folder; `--overwrite` removes exactly these.\n";

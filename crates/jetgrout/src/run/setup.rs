@@ -12,6 +12,9 @@ fn bytes_per_particle(dim: usize) -> f64 {
     if dim == 2 { 1_000.0 } else { 4_000.0 }
 }
 
+/// The share of the available memory a run may plan to take.
+const MEMORY_SHARE: f64 = 0.8;
+
 fn available_memory_bytes() -> f64 {
     std::fs::read_to_string("/proc/meminfo")
         .ok()
@@ -41,7 +44,7 @@ fn check_cell_grid(case: &Case, radius_m: f64, need: f64, have: f64) -> Result<(
         })
         .product();
     let bytes = 8.0 * cells;
-    if bytes + need > 0.8 * have || cells > f64::from(u32::MAX) {
+    if bytes + need > MEMORY_SHARE * have || cells > f64::from(u32::MAX) {
         return Err(RunError::Setup(format!(
             "[domain] spans {cells:.3e} cells of the neighbour search ({radius_m:.4} m each), needing about {:.1} GiB beside the particles' {:.1} GiB, more than a run may take (80 % of the {:.1} GiB of memory available) or more cells than the grid can index (4.3e9); shrink [domain] to where the particles can go (the box is gridded whole, empty or not)",
             bytes / 1024f64.powi(3),
@@ -93,7 +96,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Simulation<D>, RunError> {
         need,
         have,
     )?;
-    if need > 0.8 * have {
+    if need > MEMORY_SHARE * have {
         return Err(RunError::Setup(format!(
             "spacing {} m would create about {:.3e} particles needing about {:.1} GiB, more than a run may take (80 % of the {:.1} GiB of memory available); use a coarser spacing",
             case.spacing_m,
