@@ -211,13 +211,18 @@ fn embedded(name: &str) -> Result<Case, String> {
 fn execute(command: Command) -> Result<(), Failure> {
     let done: Result<(), String> = match command {
         Command::Run { case, args } => {
-            let case = match case {
-                Some(path) => Case::from_file(&path).map_err(|e| e.to_string())?,
-                None => embedded(cases::DEFAULT)?,
+            let (case, command) = match case {
+                Some(path) => (
+                    Case::from_file(&path).map_err(|e| e.to_string())?,
+                    format!("jetgrout run {}", path.display()),
+                ),
+                None => (embedded(cases::DEFAULT)?, "jetgrout run".to_string()),
             };
-            return run_case(&case, &args);
+            return run_case(&case, &args, &command);
         }
-        Command::Demo { name, args } => return run_case(&embedded(&name)?, &args),
+        Command::Demo { name, args } => {
+            return run_case(&embedded(&name)?, &args, &format!("jetgrout demo {name}"));
+        }
         Command::Case {
             action: CaseAction::List,
         } => {

@@ -3,7 +3,8 @@
 
 use indicatif::{ProgressBar, ProgressStyle};
 use jetgrout::model::Case;
-use jetgrout::run::{Progress, RunOptions, Summary, run};
+use jetgrout::run::{Progress, RunOptions, Solve, Summary, run};
+use jetgrout::units::{self, Dimension};
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -11,8 +12,16 @@ use std::sync::atomic::{AtomicBool, Ordering};
 #[derive(clap::Args, Clone, Default)]
 pub struct RunArgs {
     /// Output directory (default: out/<case name>).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "resume")]
     out: Option<PathBuf>,
+    /// Continue the run whose outputs and checkpoint are in DIR, with the case (and flags)
+    /// that started it; it finishes as the run would have without the stop, bit for bit.
+    #[arg(long, value_name = "DIR", conflicts_with = "overwrite")]
+    resume: Option<PathBuf>,
+    /// Write a checkpoint every this much wall time, e.g. "10 min" or "30 s" (runs also
+    /// write one when stopped and at their end).
+    #[arg(long, value_name = "TIME", default_value = "10 min")]
+    checkpoint_every: String,
     /// Write CSV frames every this many simulated seconds (overrides the case file).
     #[arg(long, value_name = "SECONDS")]
     csv_every: Option<f64>,
@@ -98,12 +107,27 @@ fn plain_folder_name(name: &str) -> Result<&str, String> {
     }
 }
 
-pub fn run_case(case: &Case, args: &RunArgs) -> Result<(), Failure> {
-    let out = match &args.out {
-        Some(out) => out.clone(),
-        None => PathBuf::from("out").join(plain_folder_name(&case.name)?),
+/// Runs `case` as `args` say; `command` is how it was started (`jetgrout run CASE`), for
+/// the line that says how to resume it.
+pub fn run_case(case: &Case, args: &RunArgs, command: &str) -> Result<(), Failure> {
+    let out = match (&args.resume, &args.out) {
+        (Some(dir), _) | (None, Some(dir)) => dir.clone(),
+        (None, None) => PathBuf::from("out").join(plain_folder_name(&case.name)?),
     };
-    jetgrout::run::check_output_folder(&out, args.overwrite).map_err(|e| e.to_string())?;
+    if args.resume.is_none() {
+        jetgrout::run::check_output_folder(&out, args.overwrite).map_err(|e| e.to_string())?;
+    }
+    // RunArgs::default() (the bare `jetgrout run`) leaves the flag's default unset.
+    let every = match args.checkpoint_every.as_str() {
+        "" => "10 min",
+        text => text,
+    };
+    let checkpoint_every_s = units::parse(every, Dimension::Time)
+        .ok()
+        .filter(|s| *s > 0.0 && s.is_finite())
+        .ok_or_else(|| {
+            format!("--checkpoint-every must be a positive time such as \"10 min\", got {every:?}")
+        })?;
     for w in &case.warnings {
         eprintln!("warning: {w}");
     }
@@ -131,6 +155,8 @@ pub fn run_case(case: &Case, args: &RunArgs) -> Result<(), Failure> {
         csv_every_s: args.csv_every,
         overwrite: args.overwrite,
         stop: Some(signals.stop.clone()),
+        resume: args.resume.is_some(),
+        checkpoint_every_s: Some(checkpoint_every_s),
     };
     let bar = if args.quiet {
         ProgressBar::hidden()
@@ -196,10 +222,11 @@ pub fn run_case(case: &Case, args: &RunArgs) -> Result<(), Failure> {
     if summary.status == "interrupted" {
         return Err(Failure::Interrupted(
             format!(
-                "interrupted at step {} (t = {:.6} s of {} s): final.csv and summary.json (status \"interrupted\") are in {}; this version cannot resume a run, so run the case again (with --overwrite) to finish it",
+                "interrupted at step {} (t = {:.6} s of {} s): its checkpoint, final.csv and summary.json (status \"interrupted\") are in {}; to finish it: {command} --resume {}",
                 summary.steps,
                 summary.simulated_time_s,
                 case.end_time_s,
+                out.display(),
                 out.display()
             ),
             signals.exit_code(),
@@ -212,11 +239,11 @@ pub fn run_case(case: &Case, args: &RunArgs) -> Result<(), Failure> {
             summary.steps,
             u.step,
             u.time_s,
-            u.solve,
+            u.solve.name(),
             u.relative_residual,
             u.iterations,
             out.display(),
-            if u.solve == "pressure" {
+            if u.solve == Solve::Pressure {
                 "raise [numerics] ppe_max_iterations or ppe_tolerance"
             } else {
                 "shorten [time] max_step"

@@ -385,11 +385,21 @@ fn a_domain_too_large_for_the_cell_grid_is_refused() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
-/// SIGINT and SIGTERM stop a run after its step: it writes `final.csv` and `summary.json`
-/// with status "interrupted", says so, and exits 130 or 143.
+/// SIGINT and SIGTERM stop a run after its step: it writes its checkpoint, `final.csv` and
+/// `summary.json` with status "interrupted", says so and how to resume, and exits 130 or
+/// 143. Resumed, it finishes with the `final.csv` of the run in one go.
 #[test]
-fn a_signal_stops_the_run_with_its_final_outputs() {
+fn a_signal_stops_the_run_with_its_final_outputs_and_it_resumes() {
     let (dir, _) = short_case("signal", "tank");
+    let whole = dir.join("whole");
+    let o = jetgrout(&[
+        "demo",
+        "dam-break",
+        "--out",
+        whole.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
     for (signal, code) in [("-INT", 130), ("-TERM", 143)] {
         let out = dir.join(&signal[1..]);
         let mut child = Command::new(env!("CARGO_BIN_EXE_jetgrout"))
@@ -428,7 +438,37 @@ fn a_signal_stops_the_run_with_its_final_outputs() {
         assert_eq!(v["status"], "interrupted");
         assert!(v["simulated_time_s"].as_f64().unwrap() < 1.0);
         assert!(out.join("final.csv").is_file());
+        let hint = format!(
+            "to finish it: jetgrout demo dam-break --resume {}",
+            out.display()
+        );
+        assert!(stderr(&o).contains(&hint), "{}", stderr(&o));
+        let o = jetgrout(&[
+            "demo",
+            "dam-break",
+            "--resume",
+            out.to_str().unwrap(),
+            "--quiet",
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let read = |d: &std::path::Path| std::fs::read(d.join("final.csv")).unwrap();
+        assert!(read(&out) == read(&whole), "{signal}: final.csv differs");
     }
+    // Another case's checkpoint is refused, naming both cases.
+    let out = dir.join("INT");
+    let o = jetgrout(&[
+        "demo",
+        "hydrostatic",
+        "--resume",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        error_line(&o).contains("a checkpoint of the case \"dam-break\", not of \"hydrostatic\""),
+        "{}",
+        error_line(&o)
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
 

@@ -17,9 +17,10 @@
 use crate::geometry::Shape;
 pub use crate::particles::NO_BODY;
 use crate::vector::Vect;
+use serde::{Deserialize, Serialize};
 
 /// A rigid body's motion and the load of the last step.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Body<const D: usize> {
     pub name: String,
     pub velocity_m_per_s: Vect<D>,
@@ -96,7 +97,7 @@ impl<const D: usize> Body<D> {
 /// carried), so the nozzle never puts in more momentum than the jet has, and the volume not
 /// yet emitted follows as soon as the way is clear, up to two rows of it; beyond that it
 /// is given up and counted in `lost_m3`.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Nozzle<const D: usize> {
     pub material: u16,
     /// The body it is mounted on, if any (its position then moves with the body).
@@ -162,7 +163,7 @@ impl<const D: usize> Nozzle<D> {
 /// An outflow: fluid particles that enter its shape leave the simulation, counted per
 /// material. It stands for an escape path the model does not resolve, such as the annulus
 /// of a borehole through which mud rises to the surface, in a horizontal-slab model.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Outlet<const D: usize> {
     pub shape: Shape<D>,
     /// The body it moves with, if any (it follows the body's centre, not its rotation, so

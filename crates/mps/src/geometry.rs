@@ -9,10 +9,11 @@ use crate::domain::Domain;
 use crate::mesh::TriangleMesh;
 use crate::particles::{Kind, Particles};
 use crate::vector::Vect;
+use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
 /// A region of space.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum Shape<const D: usize> {
     /// Axis-aligned box.
     Box { min: Vect<D>, max: Vect<D> },
@@ -25,7 +26,9 @@ pub enum Shape<const D: usize> {
     },
     /// Ball: a disc in 2D, a sphere in 3D.
     Ball { centre: Vect<D>, radius: f64 },
-    /// The inside of a closed triangle mesh (3D only), e.g. from an STL file.
+    /// The inside of a closed triangle mesh (3D only), e.g. from an STL file. Not saved in
+    /// a checkpoint's state: only outlets are, and an outlet is never a mesh.
+    #[serde(skip)]
     Mesh(Arc<TriangleMesh>),
     /// The walls of a tank whose inside is the box `inner_min..inner_max`, as thick as the
     /// kernel needs; `open_top` leaves the top face open up to the domain's top.

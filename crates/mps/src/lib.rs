@@ -47,5 +47,5 @@ pub use kernel::Kernel;
 pub use material::Material;
 pub use particles::{Kind, Particles};
 pub use rheology::{Rheology, RheologyError, ShearRateInvariant};
-pub use simulation::{Simulation, StepReport};
+pub use simulation::{Simulation, State, StepReport};
 pub use vector::Vect;

@@ -10,6 +10,7 @@ use crate::domain::Domain;
 use crate::particles::Kind;
 use crate::vector::Vect;
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 
 /// Particles per parallel work item; fixed so that results do not depend on the thread count.
 pub const CHUNK: usize = 512;
@@ -150,6 +151,17 @@ impl<const D: usize> CellGrid<D> {
     }
 }
 
+/// The part of a [`Neighbours`] list a checkpoint keeps. A build is a function of the
+/// positions it was given (the anchors), the kinds and the domain; the particles have not
+/// been added, removed or reordered since (each of those invalidates the list), so the
+/// anchors rebuild it entry for entry, and the entries' order fixes every sum's order.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ListState<const D: usize> {
+    anchor: Vec<Vect<D>>,
+    valid: bool,
+    builds: u64,
+}
+
 /// A Verlet neighbour list in compressed-row form, with a second, shorter list for the
 /// operators of the smaller radius (the number density's, where the Laplacian's is larger):
 /// it holds, in the same order, the entries of the first that were within the smaller radius
@@ -203,6 +215,27 @@ impl<const D: usize> Neighbours<D> {
         } else {
             self.of(i)
         }
+    }
+
+    /// What a checkpoint keeps of the list ([`ListState`]).
+    pub fn state(&self) -> ListState<D> {
+        ListState {
+            anchor: self.anchor.clone(),
+            valid: self.valid,
+            builds: self.builds,
+        }
+    }
+
+    /// Restores a list from its [`ListState`]: a valid one is rebuilt from its anchors, which
+    /// gives the same entries in the same order as the build that set them.
+    pub fn restore(&mut self, domain: &Domain<D>, kinds: &[Kind], state: ListState<D>) {
+        if state.valid && state.anchor.len() == kinds.len() {
+            self.build(domain, &state.anchor, kinds);
+        } else {
+            self.anchor = state.anchor;
+            self.valid = false;
+        }
+        self.builds = state.builds;
     }
 
     /// How many times the list has been rebuilt.

@@ -1,12 +1,13 @@
 //! Particle storage as a structure of arrays, suited to parallel gather loops.
 
 use crate::vector::Vect;
+use serde::{Deserialize, Serialize};
 
 /// The body id of a particle that belongs to no body (fixed walls and fluid).
 pub const NO_BODY: u16 = u16::MAX;
 
 /// What a particle is to the solver.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[repr(u8)]
 pub enum Kind {
     /// Moves with the flow; carries all terms.
@@ -19,7 +20,7 @@ pub enum Kind {
 
 /// All particles of a run. Every array has one entry per particle; `id` is stable across the
 /// reorderings that keep neighbours close in memory.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Particles<const D: usize> {
     pub id: Vec<u32>,
     pub kind: Vec<Kind>,

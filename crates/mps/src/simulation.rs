@@ -21,6 +21,9 @@ use rayon::prelude::*;
 
 pub use crate::config::{Config, ViscosityScheme};
 pub use crate::guard::StepError;
+pub use state::{State, StateError};
+
+mod state;
 
 fn context<'a, const D: usize>(
     config: &'a Config<D>,

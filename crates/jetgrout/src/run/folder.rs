@@ -47,6 +47,28 @@ impl Folder {
         })
     }
 
+    /// Takes `dir` back to resume the run whose outputs it holds: the files its manifest
+    /// lists stay, and stay listed once.
+    pub(super) fn resume(dir: &Path) -> Result<Self, RunError> {
+        let manifest = dir.join(MANIFEST);
+        let text = std::fs::read_to_string(&manifest).map_err(|e| {
+            RunError::Setup(format!(
+                "cannot resume from {}: it holds no run's outputs ({}: {e})",
+                dir.display(),
+                manifest.display()
+            ))
+        })?;
+        let recorded = text
+            .lines()
+            .filter(|l| !l.starts_with('#') && !l.is_empty())
+            .map(str::to_string)
+            .collect();
+        Ok(Self {
+            dir: dir.to_path_buf(),
+            recorded,
+        })
+    }
+
     pub(super) fn dir(&self) -> &Path {
         &self.dir
     }
@@ -155,6 +177,23 @@ mod tests {
         assert!(dir.join("frames/mine.csv").is_file());
         let listed = std::fs::read_to_string(dir.join(MANIFEST)).unwrap();
         assert_eq!(listed.lines().filter(|l| !l.starts_with('#')).count(), 0);
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    /// A folder taken back to resume keeps its files and lists each of them once.
+    #[test]
+    fn a_resumed_folder_keeps_its_files_listed_once() {
+        let dir = fresh("resume");
+        assert!(Folder::resume(&dir).is_err());
+        let mut first = Folder::take(&dir, false).unwrap();
+        std::fs::write(first.file("final.csv").unwrap(), "run").unwrap();
+        let mut again = Folder::resume(&dir).unwrap();
+        again.file("final.csv").unwrap();
+        again.file("summary.json").unwrap();
+        assert!(dir.join("final.csv").is_file());
+        let listed = std::fs::read_to_string(dir.join(MANIFEST)).unwrap();
+        let files: Vec<&str> = listed.lines().filter(|l| !l.starts_with('#')).collect();
+        assert_eq!(files, ["final.csv", "summary.json"]);
         std::fs::remove_dir_all(&dir).ok();
     }
 

@@ -2,10 +2,12 @@
 //! `vtk/` (VTU frames + `particles.pvd`), `frames/` (CSV frames + `times.csv`), `final.csv`
 //! and `summary.json`.
 
+mod checkpoint;
 mod folder;
 mod numerics;
 mod outputs;
 mod setup;
+mod tally;
 
 pub use numerics::configure;
 pub use setup::{apply_stage, build};
@@ -13,6 +15,8 @@ pub use setup::{apply_stage, build};
 use crate::model::{Case, Scheme};
 use crate::pictures;
 use crate::soilcrete::{self, Column, Estimate, Tracker};
+pub use checkpoint::CHECKPOINT;
+use checkpoint::{Checkpoint, Identity};
 use folder::Folder;
 pub use folder::{MANIFEST, check as check_output_folder};
 use mps::Kind;
@@ -23,6 +27,8 @@ use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
+use tally::Tally;
+pub use tally::{Solve, Unconverged};
 
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
@@ -47,6 +53,11 @@ pub struct RunOptions {
     /// Set from elsewhere (a signal handler) to stop the run after its current step: it
     /// then writes its final outputs with status `"interrupted"`.
     pub stop: Option<Arc<AtomicBool>>,
+    /// Continue the run whose checkpoint `out_dir` holds (see [`checkpoint`]).
+    pub resume: bool,
+    /// Write a checkpoint whenever this much wall time (s) has passed since the last; runs
+    /// write one at their end and when stopped in any case.
+    pub checkpoint_every_s: Option<f64>,
 }
 
 /// What the progress display gets after each step.
@@ -55,17 +66,6 @@ pub struct Progress {
     pub end_time_s: f64,
     pub step: u64,
     pub cg_iterations: usize,
-}
-
-/// The first solve of a run that stopped short of its tolerance.
-#[derive(Clone, Debug, Serialize, PartialEq)]
-pub struct Unconverged {
-    pub step: u64,
-    pub time_s: f64,
-    /// `"pressure"` or `"viscosity"`.
-    pub solve: &'static str,
-    pub iterations: usize,
-    pub relative_residual: f64,
 }
 
 /// The content of `summary.json`.
@@ -104,6 +104,8 @@ pub struct Summary {
     pub mean_viscosity_iterations: f64,
     pub max_viscosity_iterations: usize,
     pub neighbour_list_builds: u64,
+    /// The steps at which the run was resumed from a checkpoint (empty: run in one go).
+    pub resumed_at_steps: Vec<u64>,
     pub threads: usize,
     pub vtk_frames: usize,
     pub csv_frames: usize,
@@ -151,11 +153,8 @@ fn run_dim<const D: usize>(
     progress: &mut dyn FnMut(&Progress),
 ) -> Result<Summary, RunError> {
     let mut sim = build::<D>(case)?;
+    // The tracker and the counts are of the initial state, on a resumed run too.
     let tracker = case.column.clone().map(|c| Tracker::new(c, &sim));
-    let csv_every = opts.csv_every_s.or(case.csv_every_s);
-    let vtk_every = case.vtk_every_s.unwrap_or(case.end_time_s / 20.0);
-    let folder = Folder::take(&opts.out_dir, opts.overwrite)?;
-    let mut out = Outputs::new(folder, csv_every.is_some())?;
     let p = &sim.particles;
     let counts = (
         p.len(),
@@ -163,29 +162,52 @@ fn run_dim<const D: usize>(
         p.count(Kind::Wall),
         p.count(Kind::Dummy),
     );
-    let (mut next_vtk, mut next_csv) = (0.0, 0.0);
-    let (mut cg_total, mut cg_max, mut res_max, mut unconverged, mut particle_steps) =
-        (0u64, 0usize, 0.0f64, 0u64, 0f64);
-    let (mut visc_total, mut visc_max) = (0u64, 0usize);
+    let csv_every = opts.csv_every_s.or(case.csv_every_s);
+    let vtk_every = case.vtk_every_s.unwrap_or(case.end_time_s / 20.0);
+    let id = Identity::new(case, csv_every, vtk_every);
+    let (mut out, mut tally) = if opts.resume {
+        let folder = Folder::resume(&opts.out_dir)?;
+        let cp = checkpoint::read::<D>(&opts.out_dir, &id)?;
+        sim.restore(cp.state)
+            .map_err(|e| RunError::Setup(format!("cannot resume: {e}")))?;
+        let mut tally = cp.tally;
+        tally.resumed_at_steps.push(sim.steps());
+        (Outputs::resume(folder, cp.cursors)?, tally)
+    } else {
+        let folder = Folder::take(&opts.out_dir, opts.overwrite)?;
+        (Outputs::new(folder, csv_every.is_some())?, Tally::default())
+    };
     let started = Instant::now();
+    let mut last_checkpoint = started;
     let eps = 1e-12 * case.end_time_s;
     let mut failure = None;
-    let mut first_unconverged = None;
     let mut interrupted = false;
+    // The loop's state between two steps, at its top once the due frames are written, is
+    // what a checkpoint holds: a resumed run enters the loop there.
+    let save = |out: &mut Outputs, sim: &mps::Simulation<D>, tally: &Tally| {
+        let mut tally = tally.clone();
+        tally.earlier_wall_s += started.elapsed().as_secs_f64();
+        let cp = Checkpoint {
+            state: sim.state(),
+            tally,
+            cursors: out.cursors.clone(),
+        };
+        checkpoint::write(&mut out.folder, &id, &cp)
+    };
     // Steps land on output times, so the output schedule changes the run; writing frames
     // at the first step past their time instead waits for a stable viscoplastic scheme
     // (docs/validation.md, dam break).
     loop {
         let t = sim.time_s();
-        if t + eps >= next_vtk {
+        if t + eps >= out.cursors.next_vtk_s {
             out.vtk(&sim, tracker.as_ref())?;
-            next_vtk += vtk_every;
+            out.cursors.next_vtk_s += vtk_every;
         }
         if let Some(every) = csv_every
-            && t + eps >= next_csv
+            && t + eps >= out.cursors.next_csv_s
         {
             out.csv(&sim)?;
-            next_csv += every;
+            out.cursors.next_csv_s += every;
         }
         if t + eps >= case.end_time_s {
             break;
@@ -198,42 +220,26 @@ fn run_dim<const D: usize>(
             interrupted = true;
             break;
         }
-        let mut target = next_vtk.min(case.end_time_s);
+        if opts
+            .checkpoint_every_s
+            .is_some_and(|every| last_checkpoint.elapsed().as_secs_f64() >= every)
+        {
+            save(&mut out, &sim, &tally)?;
+            last_checkpoint = Instant::now();
+        }
+        let mut target = out.cursors.next_vtk_s.min(case.end_time_s);
         if csv_every.is_some() {
-            target = target.min(next_csv);
+            target = target.min(out.cursors.next_csv_s);
         }
         // Nozzles switch on and off at step boundaries; the schedule's stages end on them.
         for (n, spec) in sim.nozzles.iter_mut().zip(&case.nozzles) {
             n.active = t >= spec.start_s && t < spec.end_s;
         }
         target = target.min(apply_stage(case, &mut sim, t));
-        let n = sim.particles.len() as f64;
+        let n = sim.particles.len();
         match sim.step(target - t) {
             Ok(r) => {
-                particle_steps += n;
-                cg_total += r.pressure.iterations as u64;
-                cg_max = cg_max.max(r.pressure.iterations);
-                res_max = res_max.max(r.pressure.relative_residual);
-                unconverged += u64::from(!r.pressure.converged);
-                if let Some(v) = r.viscosity {
-                    visc_total += v.iterations as u64;
-                    visc_max = visc_max.max(v.iterations);
-                    unconverged += u64::from(!v.converged);
-                }
-                let solves = [("pressure", Some(r.pressure)), ("viscosity", r.viscosity)];
-                if first_unconverged.is_none()
-                    && let Some((solve, Some(stats))) = solves
-                        .into_iter()
-                        .find(|(_, v)| v.is_some_and(|v| !v.converged))
-                {
-                    first_unconverged = Some(Unconverged {
-                        step: r.step,
-                        time_s: r.time_s,
-                        solve,
-                        iterations: stats.iterations,
-                        relative_residual: stats.relative_residual,
-                    });
-                }
+                tally.record(&r, n);
                 progress(&Progress {
                     time_s: r.time_s,
                     end_time_s: case.end_time_s,
@@ -247,7 +253,12 @@ fn run_dim<const D: usize>(
             }
         }
     }
-    let wall = started.elapsed().as_secs_f64();
+    // A run that did not blow up ends with a checkpoint, from which it can be resumed
+    // (when interrupted) or its outputs written again.
+    if failure.is_none() {
+        save(&mut out, &sim, &tally)?;
+    }
+    let wall = tally.earlier_wall_s + started.elapsed().as_secs_f64();
     let final_csv = out.folder.file("final.csv")?;
     let flags = tracker.as_ref().map(|t| t.flags(&sim));
     csv::write(&final_csv, &frame(&sim, &soilcrete_field(&flags))).map_err(io_err(&final_csv))?;
@@ -290,7 +301,7 @@ fn run_dim<const D: usize>(
             "blew up".into()
         } else if interrupted {
             "interrupted".into()
-        } else if unconverged > 0 {
+        } else if tally.unconverged > 0 {
             "unconverged".into()
         } else {
             "completed".into()
@@ -307,29 +318,30 @@ fn run_dim<const D: usize>(
         simulated_time_s: sim.time_s(),
         wall_time_s: wall,
         particle_steps_per_s: if wall > 0.0 {
-            particle_steps / wall
+            tally.particle_steps / wall
         } else {
             0.0
         },
         mean_cg_iterations: if steps > 0 {
-            cg_total as f64 / steps as f64
+            tally.cg_total as f64 / steps as f64
         } else {
             0.0
         },
-        max_cg_iterations: cg_max,
+        max_cg_iterations: tally.cg_max,
         mean_viscosity_iterations: if steps > 0 {
-            visc_total as f64 / steps as f64
+            tally.viscosity_total as f64 / steps as f64
         } else {
             0.0
         },
-        max_viscosity_iterations: visc_max,
-        max_cg_relative_residual: res_max,
-        unconverged_solves: unconverged,
-        first_unconverged,
+        max_viscosity_iterations: tally.viscosity_max,
+        max_cg_relative_residual: tally.residual_max,
+        unconverged_solves: tally.unconverged,
+        first_unconverged: tally.first_unconverged.clone(),
+        resumed_at_steps: tally.resumed_at_steps.clone(),
         neighbour_list_builds: sim.neighbour_builds(),
         threads: rayon::current_num_threads(),
-        vtk_frames: out.vtk.len(),
-        csv_frames: out.csv,
+        vtk_frames: out.cursors.vtk.len(),
+        csv_frames: out.cursors.csv.len(),
         bodies: sim
             .bodies
             .iter()

@@ -2,6 +2,7 @@
 
 use super::RunError;
 use super::folder::Folder;
+use super::tally::Cursors;
 use crate::soilcrete::Tracker;
 use mps::Simulation;
 use mps::io::{Field, Frame, csv, vtu};
@@ -9,10 +10,7 @@ use std::path::Path;
 
 pub(super) struct Outputs {
     pub(super) folder: Folder,
-    /// The VTU frames written, with their times.
-    pub(super) vtk: Vec<(f64, String)>,
-    /// The CSV frames written.
-    pub(super) csv: usize,
+    pub(super) cursors: Cursors,
 }
 
 pub(super) fn io_err(path: &Path) -> impl Fn(std::io::Error) -> RunError + '_ {
@@ -37,9 +35,27 @@ impl Outputs {
         }
         Ok(Self {
             folder,
-            vtk: Vec::new(),
-            csv: 0,
+            cursors: Cursors::default(),
         })
+    }
+
+    /// The outputs of a resumed run, where `cursors` left them: the PVD series and the CSV
+    /// frame times are written again from them, dropping any frame the run wrote after its
+    /// checkpoint (the resumed run writes those frames again).
+    pub(super) fn resume(mut folder: Folder, cursors: Cursors) -> Result<Self, RunError> {
+        if !cursors.vtk.is_empty() {
+            let pvd = folder.file("vtk/particles.pvd")?;
+            vtu::write_pvd(&pvd, &cursors.vtk).map_err(io_err(&pvd))?;
+        }
+        let times = folder.dir().join("frames/times.csv");
+        if times.is_file() {
+            let mut text = String::from("frame,time_s\n");
+            for (k, t) in cursors.csv.iter().enumerate() {
+                text += &format!("{k},{t}\n");
+            }
+            std::fs::write(&times, text).map_err(io_err(&times))?;
+        }
+        Ok(Self { folder, cursors })
     }
 
     pub(super) fn vtk<const D: usize>(
@@ -47,30 +63,30 @@ impl Outputs {
         sim: &Simulation<D>,
         tracker: Option<&Tracker>,
     ) -> Result<(), RunError> {
-        let name = format!("frame_{:05}.vtu", self.vtk.len());
+        let name = format!("frame_{:05}.vtu", self.cursors.vtk.len());
         let path = self.folder.file(&format!("vtk/{name}"))?;
         let flags = tracker.map(|t| t.flags(sim));
         vtu::write(&path, &frame(sim, &soilcrete_field(&flags))).map_err(io_err(&path))?;
-        self.vtk.push((sim.time_s(), name));
+        self.cursors.vtk.push((sim.time_s(), name));
         // Rewritten after every frame, so that a run that stops early leaves a valid series.
         let pvd = self.folder.file("vtk/particles.pvd")?;
-        vtu::write_pvd(&pvd, &self.vtk).map_err(io_err(&pvd))
+        vtu::write_pvd(&pvd, &self.cursors.vtk).map_err(io_err(&pvd))
     }
 
     pub(super) fn csv<const D: usize>(&mut self, sim: &Simulation<D>) -> Result<(), RunError> {
         let path = self
             .folder
-            .file(&format!("frames/frame_{:05}.csv", self.csv))?;
+            .file(&format!("frames/frame_{:05}.csv", self.cursors.csv.len()))?;
         csv::write(&path, &frame(sim, &[])).map_err(io_err(&path))?;
         let times = self.folder.file("frames/times.csv")?;
-        let line = format!("{},{}\n", self.csv, sim.time_s());
+        let line = format!("{},{}\n", self.cursors.csv.len(), sim.time_s());
         use std::io::Write;
         std::fs::OpenOptions::new()
             .append(true)
             .open(&times)
             .and_then(|mut f| f.write_all(line.as_bytes()))
             .map_err(io_err(&times))?;
-        self.csv += 1;
+        self.cursors.csv.push(sim.time_s());
         Ok(())
     }
 }

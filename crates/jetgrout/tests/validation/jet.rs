@@ -264,6 +264,7 @@ fn cut(qu_pa: f64, pressure_pa: f64) -> (Column, Estimate) {
         // The folder under the target directory is the test's own, rewritten each run.
         overwrite: true,
         stop: None,
+        ..Default::default()
     };
     let s = run(&c, &opts, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
     let (col, est) = (s.column.unwrap(), s.estimate.unwrap());
@@ -362,6 +363,7 @@ fn reduced_jet_cuts_as_deep_as_the_real_one() {
             // The folder under the target directory is the test's own, rewritten each run.
             overwrite: true,
             stop: None,
+            ..Default::default()
         };
         let s = run(&c, &opts, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
         let col = s.column.unwrap();
@@ -388,6 +390,7 @@ fn whole_process() -> (jetgrout::run::Summary, std::path::PathBuf) {
         // The folder under the target directory is the test's own, rewritten each run.
         overwrite: true,
         stop: None,
+        ..Default::default()
     };
     let s = run(&c, &opts, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
     let col = s.column.as_ref().unwrap();
@@ -503,6 +506,7 @@ fn paper_case_starts_boring_in_3d() {
         // The folder under the target directory is the test's own, rewritten each run.
         overwrite: true,
         stop: None,
+        ..Default::default()
     };
     let s = run(&c, &opts, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(s.status, "completed");

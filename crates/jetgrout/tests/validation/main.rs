@@ -9,6 +9,7 @@ mod dam_break;
 mod hydrostatic;
 mod jet;
 mod poiseuille;
+mod restart;
 mod rheology_laws;
 mod square_drop;
 mod three_materials;
