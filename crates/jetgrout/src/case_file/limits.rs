@@ -1,6 +1,7 @@
 //! Cases that read well but cannot run as meant, refused when the file is read, each naming
-//! its key: a nozzle outside the domain, a jet faster than the blow-up guard's limit, a
-//! periodic length the kernel wraps onto itself, a fluid region smaller than a particle.
+//! its key: a nozzle or a region outside the domain, a jet faster than the blow-up guard's
+//! limit, a periodic length the kernel wraps onto itself, a fluid region smaller than a
+//! particle.
 
 use super::CaseError;
 use super::checker::Checker;
@@ -67,7 +68,35 @@ pub(super) fn check_limits(c: &Checker, raw: &RawCase, case: &Case) -> Result<()
             ),
         );
     }
+    // Tank walls reach as deep as the set-up builds them (geometry::fill's check).
+    let thickness = mps::geometry::wall_depth(reach, case.spacing_m).ceil() * case.spacing_m;
     for (k, (region, raw_r)) in case.regions.iter().zip(raw.regions.get_ref()).enumerate() {
+        if region.kind == RegionKind::Outlet {
+            continue;
+        }
+        let (r_lo, r_hi) = region.shape.bounds(case.dimension, thickness);
+        let tol = 1e-9 * case.spacing_m.max(1.0);
+        if let Some(a) = (0..case.dimension)
+            .find(|&a| r_lo[a] < lo[a] - tol || (r_hi[a].is_finite() && r_hi[a] > hi[a] + tol))
+        {
+            let walls = if matches!(region.shape, RegionShape::Tank { .. }) {
+                format!(", its walls {thickness} m thick included")
+            } else {
+                String::new()
+            };
+            return c.err(
+                &format!("region[{k}]"),
+                raw_r.span(),
+                format!(
+                    "({}) reaches {} to {} m along axis {a}{walls}, outside [domain] ({} to {} m); widen the domain or move the region",
+                    region.shape.describe(),
+                    r_lo[a],
+                    r_hi[a],
+                    lo[a],
+                    hi[a]
+                ),
+            );
+        }
         if region.kind != RegionKind::Fluid {
             continue;
         }
@@ -160,6 +189,14 @@ mod tests {
         let e = error_of(&small);
         assert!(
             e.contains("region[1]") && e.contains("less than the particle spacing"),
+            "{e}"
+        );
+        let beyond = GOOD.replace("max = [1, 0.6]", "max = [1.2, 0.6]");
+        let e = error_of(&beyond);
+        assert!(
+            e.contains("`region[0]`")
+                && e.contains("along axis 0, its walls")
+                && e.contains("outside [domain] (-0.1 to 1.1 m)"),
             "{e}"
         );
     }

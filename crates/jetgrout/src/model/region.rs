@@ -1,5 +1,7 @@
 //! Regions: where a case puts fluid, walls, voids and outlets.
 
+use mps::Vect;
+use mps::geometry::Shape;
 use mps::mesh::TriangleMesh;
 use std::sync::Arc;
 
@@ -28,6 +30,77 @@ pub enum RegionShape {
     },
     /// A closed triangle mesh read from an STL file (3D), in metres.
     Mesh(Arc<TriangleMesh>),
+}
+
+impl RegionShape {
+    /// The engine's shape (`D` must be the case's dimension).
+    pub fn to_engine<const D: usize>(&self) -> Shape<D> {
+        let vect = |v: &[f64]| Vect::<D>::from_iterator(v.iter().copied());
+        match self {
+            RegionShape::Box { min, max } => Shape::Box {
+                min: vect(min),
+                max: vect(max),
+            },
+            RegionShape::Cylinder {
+                base,
+                axis,
+                radius_m,
+                height_m,
+            } => Shape::Cylinder {
+                base: vect(base),
+                axis: vect(axis),
+                radius: *radius_m,
+                height: *height_m,
+            },
+            RegionShape::Tank {
+                inner_min,
+                inner_max,
+                open_top,
+            } => Shape::Tank {
+                inner_min: vect(inner_min),
+                inner_max: vect(inner_max),
+                open_top: *open_top,
+            },
+            RegionShape::Ball { centre, radius_m } => Shape::Ball {
+                centre: vect(centre),
+                radius: *radius_m,
+            },
+            RegionShape::Mesh(m) => Shape::Mesh(m.clone()),
+        }
+    }
+
+    /// The bounding box (`wall_thickness` around a tank; an open tank reaches up to
+    /// infinity), as the engine's set-up computes it.
+    pub fn bounds(&self, dimension: usize, wall_thickness: f64) -> (Vec<f64>, Vec<f64>) {
+        fn of<const D: usize>(s: &RegionShape, t: f64) -> (Vec<f64>, Vec<f64>) {
+            let (lo, hi) = s.to_engine::<D>().bounds(t);
+            (lo.iter().copied().collect(), hi.iter().copied().collect())
+        }
+        match dimension {
+            2 => of::<2>(self, wall_thickness),
+            _ => of::<3>(self, wall_thickness),
+        }
+    }
+
+    /// One line for messages.
+    pub fn describe(&self) -> String {
+        match self {
+            RegionShape::Box { min, max } => format!("box {min:?}..{max:?}"),
+            RegionShape::Cylinder {
+                base,
+                radius_m,
+                height_m,
+                ..
+            } => format!("cylinder at {base:?}, r {radius_m}, h {height_m}"),
+            RegionShape::Tank {
+                inner_min,
+                inner_max,
+                ..
+            } => format!("tank {inner_min:?}..{inner_max:?}"),
+            RegionShape::Ball { centre, radius_m } => format!("ball at {centre:?}, r {radius_m}"),
+            RegionShape::Mesh(m) => format!("STL mesh spanning {:?}", m.bounds()),
+        }
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -2,9 +2,9 @@
 //! numerics, and the process schedule applied between steps.
 
 use super::RunError;
-use crate::model::{Case, RegionKind, RegionShape};
+use crate::model::{Case, RegionKind};
 use mps::bodies::{Body, Nozzle, Outlet};
-use mps::geometry::{self, GeometryError, Region, Role, Shape};
+use mps::geometry::{self, GeometryError, Region, Role};
 use mps::{Config, Domain, Material, Simulation, Vect};
 
 /// Bytes of memory one particle needs, counting its neighbour list and PPE row.
@@ -77,7 +77,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Simulation<D>, RunError> {
         .iter()
         .filter(|r| r.kind != RegionKind::Outlet)
         .map(|r| Region {
-            shape: shape(&r.shape),
+            shape: r.shape.to_engine(),
             role: match r.kind {
                 RegionKind::Fluid => Role::Fluid,
                 RegionKind::Void => Role::Void,
@@ -115,7 +115,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Simulation<D>, RunError> {
                     .unwrap_or(index);
                 format!(
                 "region[{index}] ({}) lies outside the domain (tank walls add {:.4} m around the tank)",
-                describe(&case.regions[index].shape),
+                case.regions[index].shape.describe(),
                 geometry::wall_depth(kernel.re_max(), case.spacing_m).ceil() * case.spacing_m
             )
             }
@@ -153,7 +153,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Simulation<D>, RunError> {
         .regions
         .iter()
         .filter(|r| r.kind == RegionKind::Outlet)
-        .map(|r| Outlet::new(shape(&r.shape), r.body))
+        .map(|r| Outlet::new(r.shape.to_engine(), r.body))
         .collect();
     sim.nozzles = case
         .nozzles
@@ -174,59 +174,6 @@ pub fn build<const D: usize>(case: &Case) -> Result<Simulation<D>, RunError> {
         })
         .collect();
     Ok(sim)
-}
-
-fn shape<const D: usize>(s: &RegionShape) -> Shape<D> {
-    match s {
-        RegionShape::Box { min, max } => Shape::Box {
-            min: vect(min),
-            max: vect(max),
-        },
-        RegionShape::Cylinder {
-            base,
-            axis,
-            radius_m,
-            height_m,
-        } => Shape::Cylinder {
-            base: vect(base),
-            axis: vect(axis),
-            radius: *radius_m,
-            height: *height_m,
-        },
-        RegionShape::Tank {
-            inner_min,
-            inner_max,
-            open_top,
-        } => Shape::Tank {
-            inner_min: vect(inner_min),
-            inner_max: vect(inner_max),
-            open_top: *open_top,
-        },
-        RegionShape::Ball { centre, radius_m } => Shape::Ball {
-            centre: vect(centre),
-            radius: *radius_m,
-        },
-        RegionShape::Mesh(m) => Shape::Mesh(m.clone()),
-    }
-}
-
-fn describe(s: &RegionShape) -> String {
-    match s {
-        RegionShape::Box { min, max } => format!("box {min:?}..{max:?}"),
-        RegionShape::Cylinder {
-            base,
-            radius_m,
-            height_m,
-            ..
-        } => format!("cylinder at {base:?}, r {radius_m}, h {height_m}"),
-        RegionShape::Tank {
-            inner_min,
-            inner_max,
-            ..
-        } => format!("tank {inner_min:?}..{inner_max:?}"),
-        RegionShape::Ball { centre, radius_m } => format!("ball at {centre:?}, r {radius_m}"),
-        RegionShape::Mesh(m) => format!("STL mesh spanning {:?}", m.bounds()),
-    }
 }
 
 /// Sets the motion of the scheduled bodies and the spray of their nozzles for time `t`
