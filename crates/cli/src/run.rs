@@ -110,13 +110,6 @@ fn plain_folder_name(name: &str) -> Result<&str, String> {
 /// Runs `case` as `args` say; `command` is how it was started (`jetgrout run CASE`), for
 /// the line that says how to resume it.
 pub fn run_case(case: &Case, args: &RunArgs, command: &str) -> Result<(), Failure> {
-    let out = match (&args.resume, &args.out) {
-        (Some(dir), _) | (None, Some(dir)) => dir.clone(),
-        (None, None) => PathBuf::from("out").join(plain_folder_name(&case.name)?),
-    };
-    if args.resume.is_none() {
-        jetgrout::run::check_output_folder(&out, args.overwrite).map_err(|e| e.to_string())?;
-    }
     // RunArgs::default() (the bare `jetgrout run`) leaves the flag's default unset.
     let every = match args.checkpoint_every.as_str() {
         "" => "10 min",
@@ -128,6 +121,13 @@ pub fn run_case(case: &Case, args: &RunArgs, command: &str) -> Result<(), Failur
         .ok_or_else(|| {
             format!("--checkpoint-every must be a positive time such as \"10 min\", got {every:?}")
         })?;
+    let out = match (&args.resume, &args.out) {
+        (Some(dir), _) | (None, Some(dir)) => dir.clone(),
+        (None, None) => PathBuf::from("out").join(plain_folder_name(&case.name)?),
+    };
+    if args.resume.is_none() {
+        jetgrout::run::check_output_folder(&out, args.overwrite).map_err(|e| e.to_string())?;
+    }
     for w in &case.warnings {
         eprintln!("warning: {w}");
     }

@@ -119,6 +119,10 @@ fn bad_values_give_one_message_and_exit_code_2() {
             "yield parameter (Cy)",
         ),
         (vec!["uct", "--qu", "200MPa"], "above 100 MPa"),
+        (
+            vec!["run", "--checkpoint-every", "0 s"],
+            "--checkpoint-every must be a positive time",
+        ),
         (vec!["fit", "--qu", "60"], "has no unit and would be 60 Pa"),
         (
             vec![
@@ -369,7 +373,8 @@ fn unconverged_solves_exit_3_unless_accepted() {
 }
 
 /// A domain whose neighbour-search grid would not fit in memory is refused before anything
-/// is allocated, naming `[domain]`, with exit 2 (it used to abort the process).
+/// is allocated, naming `[domain]`, with exit 2 (it used to abort the process); a spacing
+/// whose particles would not fit is refused naming the spacing.
 #[test]
 fn a_domain_too_large_for_the_cell_grid_is_refused() {
     let (dir, case) = short_case("domain", "tank");
@@ -382,6 +387,21 @@ fn a_domain_too_large_for_the_cell_grid_is_refused() {
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
     let error = error_line(&o);
     assert!(error.contains("[domain] spans 3.46"), "{error}");
+    // A spacing too fine for the memory is named as the spacing, with the share a run may take.
+    std::fs::remove_dir_all(&dir).ok();
+    let (dir, case) = short_case("spacing", "tank");
+    let text = std::fs::read_to_string(&case)
+        .unwrap()
+        .replace("spacing = \"10 mm\"", "spacing = \"0.01 mm\"");
+    std::fs::write(&case, text).unwrap();
+    let o = run_into(&case, &dir.join("out"), &[]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let error = error_line(&o);
+    assert!(
+        error.contains("spacing 0.00001 m would create about")
+            && error.contains("more than a run may take (80 % of the"),
+        "{error}"
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
 

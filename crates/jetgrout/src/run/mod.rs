@@ -10,7 +10,7 @@ mod setup;
 mod tally;
 
 pub use numerics::configure;
-pub use setup::{apply_stage, build};
+pub use setup::{apply_stage, build, preflight};
 
 use crate::model::{Case, Scheme};
 use crate::pictures;

@@ -5,7 +5,7 @@ use super::RunError;
 use crate::model::{Case, RegionKind};
 use mps::bodies::{Body, Nozzle, Outlet};
 use mps::geometry::{self, GeometryError, Region, Role};
-use mps::{Config, Domain, Material, Simulation, Vect};
+use mps::{Config, Domain, Kernel, Material, Simulation, Vect};
 
 /// Bytes of memory one particle needs, counting its neighbour list and PPE row.
 fn bytes_per_particle(dim: usize) -> f64 {
@@ -59,8 +59,24 @@ fn vect<const D: usize>(v: &[f64]) -> Vect<D> {
     Vect::<D>::from_iterator(v.iter().copied())
 }
 
-/// Builds the engine simulation of a case (dimension `D` must match the case).
-pub fn build<const D: usize>(case: &Case) -> Result<Simulation<D>, RunError> {
+/// What the set-up makes of a case before any particle: the engine's domain, kernel and
+/// regions, once the memory they will take has been checked.
+struct Plan<const D: usize> {
+    domain: Domain<D>,
+    kernel: Kernel,
+    regions: Vec<Region<D>>,
+}
+
+/// The checks of the set-up that come before any allocation (the memory for the particles
+/// and for the neighbour search's cell grid), without building anything.
+pub fn preflight(case: &Case) -> Result<(), RunError> {
+    match case.dimension {
+        2 => plan::<2>(case).map(|_| ()),
+        _ => plan::<3>(case).map(|_| ()),
+    }
+}
+
+fn plan<const D: usize>(case: &Case) -> Result<Plan<D>, RunError> {
     assert_eq!(
         case.dimension, D,
         "build::<{D}> called for a {}D case",
@@ -90,12 +106,11 @@ pub fn build<const D: usize>(case: &Case) -> Result<Simulation<D>, RunError> {
     let estimate = geometry::estimate_count(&domain, case.spacing_m, kernel.re_max(), &regions);
     let need = estimate * bytes_per_particle(D);
     let have = available_memory_bytes();
-    check_cell_grid(
-        case,
-        kernel.re_max() + n.neighbour_skin * case.spacing_m,
-        need,
-        have,
-    )?;
+    // A grid too large alone is the domain's fault (where an open tank's walls, which reach
+    // its top, would also make too many particles); particles too many with a grid that
+    // fits alone are the spacing's; then both together.
+    let radius_m = kernel.re_max() + n.neighbour_skin * case.spacing_m;
+    check_cell_grid(case, radius_m, 0.0, have)?;
     if need > MEMORY_SHARE * have {
         return Err(RunError::Setup(format!(
             "spacing {} m would create about {:.3e} particles needing about {:.1} GiB, more than a run may take (80 % of the {:.1} GiB of memory available); use a coarser spacing",
@@ -105,6 +120,22 @@ pub fn build<const D: usize>(case: &Case) -> Result<Simulation<D>, RunError> {
             have / 1024f64.powi(3)
         )));
     }
+    check_cell_grid(case, radius_m, need, have)?;
+    Ok(Plan {
+        domain,
+        kernel,
+        regions,
+    })
+}
+
+/// Builds the engine simulation of a case (dimension `D` must match the case).
+pub fn build<const D: usize>(case: &Case) -> Result<Simulation<D>, RunError> {
+    let Plan {
+        domain,
+        kernel,
+        regions,
+    } = plan::<D>(case)?;
+    let n = &case.numerics;
     let particles = geometry::fill(&domain, case.spacing_m, kernel.re_max(), &regions).map_err(|e| {
         RunError::Setup(match e {
             GeometryError::OutsideDomain { index } => {
