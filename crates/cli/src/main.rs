@@ -112,6 +112,11 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Write a run folder's report.html again, from its summary, case copy and outputs.
+    Report {
+        /// The run's output folder.
+        dir: PathBuf,
+    },
     /// Chart columns of a CSV file (a run's column.csv, a UCT curve, a study table) as a PNG.
     Plot(plot::PlotArgs),
     /// Measure particle-steps per second and PPE iterations on the dam-break cases.
@@ -198,30 +203,66 @@ fn main() -> ExitCode {
     }
 }
 
-fn embedded(name: &str) -> Result<Case, String> {
-    let text = cases::find(name).ok_or_else(|| {
+fn embedded_text(name: &str) -> Result<&'static str, String> {
+    cases::find(name).ok_or_else(|| {
         format!(
             "no embedded case \"{name}\" (available: {})",
             cases::names().join(", ")
         )
-    })?;
-    Case::from_toml(text, name).map_err(|e| e.to_string())
+    })
+}
+
+fn embedded(name: &str) -> Result<Case, String> {
+    Case::from_toml(embedded_text(name)?, name).map_err(|e| e.to_string())
+}
+
+/// The command line as typed, with the program named `jetgrout`, for the reports.
+pub fn command_line() -> String {
+    let quote = |a: String| {
+        if a.is_empty() || a.contains([' ', '"', '\'', '$', '\\']) {
+            format!("'{}'", a.replace('\'', "'\\''"))
+        } else {
+            a
+        }
+    };
+    let args: Vec<String> = std::env::args().skip(1).map(quote).collect();
+    format!("jetgrout {}", args.join(" "))
+        .trim_end()
+        .to_string()
 }
 
 fn execute(command: Command) -> Result<(), Failure> {
     let done: Result<(), String> = match command {
         Command::Run { case, args } => {
-            let (case, command) = match case {
+            let (text, source, command) = match case {
                 Some(path) => (
-                    Case::from_file(&path).map_err(|e| e.to_string())?,
+                    std::fs::read_to_string(&path)
+                        .map_err(|e| format!("cannot read case file {}: {e}", path.display()))?,
+                    path.display().to_string(),
                     format!("jetgrout run {}", path.display()),
                 ),
-                None => (embedded(cases::DEFAULT)?, "jetgrout run".to_string()),
+                None => (
+                    embedded_text(cases::DEFAULT)?.to_string(),
+                    cases::DEFAULT.to_string(),
+                    "jetgrout run".to_string(),
+                ),
             };
-            return run_case(&case, &args, &command);
+            let case = Case::from_toml(&text, &source).map_err(|e| e.to_string())?;
+            return run_case(&case, &args, &command, (text, source));
         }
         Command::Demo { name, args } => {
-            return run_case(&embedded(&name)?, &args, &format!("jetgrout demo {name}"));
+            let text = embedded_text(&name)?.to_string();
+            let case = embedded(&name)?;
+            let resume = format!("jetgrout demo {name}");
+            return run_case(&case, &args, &resume, (text, name));
+        }
+        Command::Report { dir } => {
+            let html = jetgrout::run::report::page(&dir, None)?;
+            let path = dir.join(jetgrout::run::report::REPORT);
+            std::fs::write(&path, html)
+                .map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+            println!("{}", path.display());
+            Ok(())
         }
         Command::Case {
             action: CaseAction::List,

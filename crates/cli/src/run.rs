@@ -109,7 +109,13 @@ fn plain_folder_name(name: &str) -> Result<&str, String> {
 
 /// Runs `case` as `args` say; `command` is how it was started (`jetgrout run CASE`), for
 /// the line that says how to resume it.
-pub fn run_case(case: &Case, args: &RunArgs, command: &str) -> Result<(), Failure> {
+/// `case_file` is the case's text and where it came from, kept with the outputs.
+pub fn run_case(
+    case: &Case,
+    args: &RunArgs,
+    command: &str,
+    case_file: (String, String),
+) -> Result<(), Failure> {
     // RunArgs::default() (the bare `jetgrout run`) leaves the flag's default unset.
     let every = match args.checkpoint_every.as_str() {
         "" => "10 min",
@@ -157,6 +163,8 @@ pub fn run_case(case: &Case, args: &RunArgs, command: &str) -> Result<(), Failur
         stop: Some(signals.stop.clone()),
         resume: args.resume.is_some(),
         checkpoint_every_s: Some(checkpoint_every_s),
+        case_file: Some(case_file),
+        command: Some(crate::command_line()),
     };
     let bar = if args.quiet {
         ProgressBar::hidden()

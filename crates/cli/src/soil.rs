@@ -5,6 +5,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use jetgrout::fit::{self, FitIteration, SweepParameter};
 use jetgrout::guideline::{self, SoilParameters};
 use jetgrout::plots::{Plot, Series, Style, write_png};
+use jetgrout::soil_report::{self as report, Made};
 use jetgrout::uct::{self, CurvePoint, UctSettings};
 use jetgrout::units::Dimension;
 use mps::ShearRateInvariant;
@@ -205,6 +206,12 @@ fn parameters_json(p: &SoilParameters) -> serde_json::Value {
     })
 }
 
+/// Writes a soil command's report.html into its output folder.
+fn write_report(dir: &Path, html: &str) -> Result<(), String> {
+    let path = dir.join("report.html");
+    std::fs::write(&path, html).map_err(|e| format!("cannot write {}: {e}", path.display()))
+}
+
 fn write_curve(path: &Path, curve: &[CurvePoint]) -> Result<(), String> {
     let mut text = String::from("strain_percent,stress_kpa,bottom_stress_kpa\n");
     for c in curve {
@@ -275,6 +282,12 @@ pub fn run_uct(soil: &SoilArgs, args: &UctArgs) -> Result<(), String> {
         ),
         vec![curve_series("jetgrout".into(), &r.curve, Style::Line)],
     )?;
+    let made = Made {
+        settings: &settings,
+        wall_s: wall,
+        command: &crate::command_line(),
+    };
+    write_report(&dir, &report::uct_page(&params, &r, reference, &made))?;
     if args.json {
         let v = json!({
             "peak_stress_kpa": r.peak_stress_pa / 1e3,
@@ -384,6 +397,12 @@ pub fn run_fit(qu: &str, args: &UctArgs) -> Result<(), String> {
         format!("fit to qu = {:.2} kPa", target / 1e3),
         series,
     )?;
+    let made = Made {
+        settings: &settings,
+        wall_s: start.elapsed().as_secs_f64(),
+        command: &crate::command_line(),
+    };
+    write_report(&dir, &report::fit_page(&r, &made))?;
     if args.json {
         let v = json!({
             "target_qu_kpa": target / 1e3,
@@ -425,6 +444,7 @@ pub fn run_sweep(
 ) -> Result<(), String> {
     let base = soil.parameters()?;
     let settings = args.settings()?;
+    let parameter_name = parameter;
     let (parameter, dim) = match parameter {
         "yield-parameter" => (SweepParameter::YieldParameter, None),
         "critical-shear-rate" => (SweepParameter::CriticalShearRate, Some(Dimension::Rate)),
@@ -483,6 +503,13 @@ pub fn run_sweep(
         })
         .collect();
     plot(&dir.join("sweep.png"), "sensitivity sweep".into(), series)?;
+    let made = Made {
+        settings: &settings,
+        wall_s: start.elapsed().as_secs_f64(),
+        command: &crate::command_line(),
+    };
+    let name = parameter_name.replace('-', " ");
+    write_report(&dir, &report::sweep_page(&name, &rows, &made))?;
     if args.json {
         let v = json!({
             "rows": rows.iter().map(|r| json!({

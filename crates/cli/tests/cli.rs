@@ -529,3 +529,96 @@ fn bench_json_has_the_summary_keys() {
         }
     }
 }
+
+/// A run writes report.html (self-contained: the case as read, the run's health, its
+/// charts' data and the case file), and `jetgrout report DIR` builds the same page again
+/// from the folder.
+#[test]
+fn a_run_writes_its_report_and_report_builds_it_again() {
+    let (dir, case) = short_case("report", "tank");
+    let out = dir.join("out");
+    let o = run_into(&case, &out, &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let page = std::fs::read_to_string(out.join("report.html")).unwrap();
+    for needed in [
+        "<title>jetgrout run: tank</title>",
+        "The case as read",
+        "Materials (Table 2)",
+        "Run health",
+        "How to reproduce",
+        "data-chart=\"chart-1\"",
+        "name = &quot;tank&quot;",
+        "uPlot",
+    ] {
+        assert!(page.contains(needed), "{needed} missing");
+    }
+    assert!(!page.contains("src=\"http") && !page.contains("href=\"http"));
+    let steps = std::fs::read_to_string(out.join("steps.csv")).unwrap();
+    assert!(steps.starts_with("steps,t_end_s,dt_min_s"), "{steps}");
+    std::fs::remove_file(out.join("report.html")).unwrap();
+    let o = jetgrout(&["report", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read_to_string(out.join("report.html")).unwrap(),
+        page
+    );
+    let o = jetgrout(&["report", dir.join("nothing").to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        error_line(&o).contains("summary.json"),
+        "{}",
+        error_line(&o)
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// `uct`, `fit` and `sweep` write their reports: the curve and qu, the fit's history, and
+/// the sweep's table beside the paper's Table 3 when the sweep is the paper's (coarse 2D
+/// specimens, a fraction of a second each).
+#[test]
+fn uct_fit_and_sweep_write_their_reports() {
+    let (dir, _) = short_case("soil-reports", "tank");
+    let coarse = ["--dimension", "2", "--spacing", "10 mm", "--quiet"];
+    let values = "23810 Pa s,22730 Pa s,26315 Pa s,27780 Pa s,28250 Pa s";
+    let runs: [(&str, Vec<&str>, &[&str]); 3] = [
+        (
+            "uct",
+            vec!["uct", "--qu", "60kPa"],
+            &["qu (peak stress)", "Stress against strain"],
+        ),
+        (
+            "fit",
+            vec!["fit", "--qu", "60kPa"],
+            &["The fit's history", "off target (%)"],
+        ),
+        (
+            "sweep",
+            vec![
+                "sweep",
+                "--yield-value",
+                "50kPa",
+                "--plastic-viscosity",
+                "23810 Pa s",
+                "--parameter",
+                "plastic-viscosity",
+                "--values",
+                values,
+            ],
+            &["The paper's Table 3", "97.29"],
+        ),
+    ];
+    for (name, args, needed) in runs {
+        let out = dir.join(name);
+        let mut all = args.clone();
+        all.extend(coarse);
+        all.extend(["--out", out.to_str().unwrap()]);
+        let o = jetgrout(&all);
+        assert!(o.status.success(), "{name}: {}", stderr(&o));
+        let page = std::fs::read_to_string(out.join("report.html")).unwrap();
+        for n in needed {
+            assert!(page.contains(n), "{name}: {n} missing");
+        }
+        assert!(page.contains("data-chart=\"chart-0\""), "{name}: no chart");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -6,6 +6,7 @@ mod checkpoint;
 mod folder;
 mod numerics;
 mod outputs;
+pub mod report;
 mod setup;
 mod tally;
 
@@ -58,6 +59,11 @@ pub struct RunOptions {
     /// Write a checkpoint whenever this much wall time (s) has passed since the last; runs
     /// write one at their end and when stopped in any case.
     pub checkpoint_every_s: Option<f64>,
+    /// The text of the case file and where it was read from (its path, or the embedded
+    /// case's name), kept in the folder (`case.toml`) and shown in the report.
+    pub case_file: Option<(String, String)>,
+    /// The command that started the run, for the report.
+    pub command: Option<String>,
 }
 
 /// What the progress display gets after each step.
@@ -106,6 +112,10 @@ pub struct Summary {
     pub neighbour_list_builds: u64,
     /// The steps at which the run was resumed from a checkpoint (empty: run in one go).
     pub resumed_at_steps: Vec<u64>,
+    /// The jetgrout version, the command and the case file's path (or embedded name).
+    pub version: String,
+    pub command: Option<String>,
+    pub case_source: Option<String>,
     pub threads: usize,
     pub vtk_frames: usize,
     pub csv_frames: usize,
@@ -177,6 +187,10 @@ fn run_dim<const D: usize>(
         let folder = Folder::take(&opts.out_dir, opts.overwrite)?;
         (Outputs::new(folder, csv_every.is_some())?, Tally::default())
     };
+    if let Some((text, _)) = &opts.case_file {
+        let path = out.folder.file(report::CASE_COPY)?;
+        std::fs::write(&path, text).map_err(io_err(&path))?;
+    }
     let started = Instant::now();
     let mut last_checkpoint = started;
     let eps = 1e-12 * case.end_time_s;
@@ -338,6 +352,9 @@ fn run_dim<const D: usize>(
         unconverged_solves: tally.unconverged,
         first_unconverged: tally.first_unconverged.clone(),
         resumed_at_steps: tally.resumed_at_steps.clone(),
+        version: env!("CARGO_PKG_VERSION").to_string(),
+        command: opts.command.clone(),
+        case_source: opts.case_file.as_ref().map(|(_, source)| source.clone()),
         neighbour_list_builds: sim.neighbour_builds(),
         threads: rayon::current_num_threads(),
         vtk_frames: out.cursors.vtk.len(),
@@ -366,6 +383,14 @@ fn run_dim<const D: usize>(
         reason: e.to_string(),
     })?;
     std::fs::write(&path, json + "\n").map_err(io_err(&path))?;
+    let path = out.folder.file(report::STEPS)?;
+    std::fs::write(&path, tally.history.csv()).map_err(io_err(&path))?;
+    let path = out.folder.file(report::REPORT)?;
+    let html = report::page(&opts.out_dir, Some(case)).map_err(|reason| RunError::Output {
+        path: path.display().to_string(),
+        reason,
+    })?;
+    std::fs::write(&path, html).map_err(io_err(&path))?;
     match failure {
         Some(message) => Err(RunError::BlewUp {
             message,

@@ -47,11 +47,13 @@ pub(super) struct Tally {
     pub(super) earlier_wall_s: f64,
     /// The steps at which the run was resumed.
     pub(super) resumed_at_steps: Vec<u64>,
+    pub(super) history: History,
 }
 
 impl Tally {
     /// Counts one step of a simulation of `particles` particles.
     pub(super) fn record(&mut self, r: &StepReport, particles: usize) {
+        self.history.record(r);
         self.particle_steps += particles as f64;
         self.cg_total += r.pressure.iterations as u64;
         self.cg_max = self.cg_max.max(r.pressure.iterations);
@@ -91,4 +93,147 @@ pub(super) struct Cursors {
     pub(super) vtk: Vec<(f64, String)>,
     /// The times of the CSV frames written.
     pub(super) csv: Vec<f64>,
+}
+
+/// The most points the step history keeps.
+const BINS: usize = 2048;
+
+/// The history of the time step and the solver iterations, in at most [`BINS`] bins of
+/// consecutive steps: when they are all full, neighbours merge and each bin takes twice as
+/// many steps, so a run of any length keeps a history of bounded size (`steps.csv`).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub(super) struct History {
+    per_bin: u64,
+    bins: Vec<Bin>,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+struct Bin {
+    steps: u64,
+    t_end_s: f64,
+    dt_min_s: f64,
+    dt_sum_s: f64,
+    cg_sum: u64,
+    cg_max: usize,
+    viscosity_sum: u64,
+    viscosity_max: usize,
+}
+
+impl Bin {
+    fn new() -> Self {
+        Bin {
+            steps: 0,
+            t_end_s: 0.0,
+            dt_min_s: f64::INFINITY,
+            dt_sum_s: 0.0,
+            cg_sum: 0,
+            cg_max: 0,
+            viscosity_sum: 0,
+            viscosity_max: 0,
+        }
+    }
+
+    fn merge(&mut self, later: &Bin) {
+        self.steps += later.steps;
+        self.t_end_s = later.t_end_s;
+        self.dt_min_s = self.dt_min_s.min(later.dt_min_s);
+        self.dt_sum_s += later.dt_sum_s;
+        self.cg_sum += later.cg_sum;
+        self.cg_max = self.cg_max.max(later.cg_max);
+        self.viscosity_sum += later.viscosity_sum;
+        self.viscosity_max = self.viscosity_max.max(later.viscosity_max);
+    }
+}
+
+impl History {
+    fn record(&mut self, r: &StepReport) {
+        self.per_bin = self.per_bin.max(1);
+        let full = |h: &History| h.bins.last().is_none_or(|b| b.steps >= h.per_bin);
+        if full(self) && self.bins.len() == BINS {
+            let merged = self
+                .bins
+                .chunks(2)
+                .map(|pair| {
+                    let mut b = pair[0].clone();
+                    pair.iter().skip(1).for_each(|later| b.merge(later));
+                    b
+                })
+                .collect();
+            self.bins = merged;
+            self.per_bin *= 2;
+        }
+        if full(self) {
+            self.bins.push(Bin::new());
+        }
+        let visc = r.viscosity.map_or(0, |v| v.iterations);
+        let step = Bin {
+            steps: 1,
+            t_end_s: r.time_s,
+            dt_min_s: r.dt_s,
+            dt_sum_s: r.dt_s,
+            cg_sum: r.pressure.iterations as u64,
+            cg_max: r.pressure.iterations,
+            viscosity_sum: visc as u64,
+            viscosity_max: visc,
+        };
+        if let Some(b) = self.bins.last_mut() {
+            b.merge(&step);
+        }
+    }
+
+    /// The history as CSV, one line a bin.
+    pub(super) fn csv(&self) -> String {
+        let mut text = String::from(
+            "steps,t_end_s,dt_min_s,dt_mean_s,cg_mean,cg_max,viscosity_mean,viscosity_max\n",
+        );
+        for b in &self.bins {
+            let n = b.steps.max(1) as f64;
+            text += &format!(
+                "{},{},{},{},{},{},{},{}\n",
+                b.steps,
+                b.t_end_s,
+                b.dt_min_s,
+                b.dt_sum_s / n,
+                b.cg_sum as f64 / n,
+                b.cg_max,
+                b.viscosity_sum as f64 / n,
+                b.viscosity_max
+            );
+        }
+        text
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use mps::solve::SolveStats;
+
+    /// A history longer than its bins keeps at most [`BINS`] of them, every step counted
+    /// and the extremes kept.
+    #[test]
+    fn a_long_history_merges_its_bins() {
+        let mut h = History::default();
+        for k in 0..5_000u64 {
+            let r = StepReport {
+                step: k + 1,
+                time_s: (k + 1) as f64 * 1e-3,
+                dt_s: if k == 4_321 { 1e-6 } else { 1e-3 },
+                pressure: SolveStats {
+                    iterations: (k % 7) as usize,
+                    relative_residual: 0.0,
+                    converged: true,
+                },
+                ..Default::default()
+            };
+            h.record(&r);
+        }
+        assert!(h.bins.len() <= BINS);
+        assert_eq!(h.bins.iter().map(|b| b.steps).sum::<u64>(), 5_000);
+        assert_eq!(h.per_bin, 4);
+        assert_eq!(h.bins.iter().map(|b| b.cg_max).max(), Some(6));
+        let smallest = h.bins.iter().map(|b| b.dt_min_s).fold(1.0, f64::min);
+        assert_eq!(smallest, 1e-6);
+        assert_eq!(h.csv().lines().count(), h.bins.len() + 1);
+    }
 }

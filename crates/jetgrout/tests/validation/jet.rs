@@ -423,9 +423,13 @@ fn whole_process_leaves_a_column_of_the_benchmark_size() {
         "diameter_depth.png",
         "column.csv",
         "final.csv",
+        "steps.csv",
+        "report.html",
     ] {
         assert!(out.join(f).is_file(), "{f} missing");
     }
+    let report = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(report.contains("The soilcrete column") && report.contains("Diameter against depth"));
     let final_csv = std::fs::read_to_string(out.join("final.csv")).unwrap();
     assert!(final_csv.lines().next().unwrap().ends_with(",soilcrete"));
     let h = s.column_height_m.unwrap();
