@@ -1,9 +1,12 @@
 #!/usr/bin/env bash
-# Opens a run's report.html in headless Chromium (Debian's package, installed here if
-# missing): the page must draw its charts with no script error, reference nothing on the
-# network, and render; the screenshot goes to target/ci-report.png.
+# Opens a report.html in headless Chromium (Debian's package, installed here if missing):
+# the page must draw at least MIN_CHARTS charts (default 2) with no script or console
+# error, reference nothing on the network, and render; the screenshot goes to SHOT.
+# Usage: check_report.sh REPORT [MIN_CHARTS] [SHOT]
 set -euo pipefail
 report="$1"
+min_charts="${2:-2}"
+shot="${3:-target/ci-report.png}"
 if ! command -v chromium > /dev/null; then
   sudo=""; [ "$(id -u)" = 0 ] || sudo="sudo"
   $sudo apt-get update -qq
@@ -24,8 +27,9 @@ case "$body" in
   *) echo "check_report: the page did not report ok (script errors or not drawn)" >&2; exit 1 ;;
 esac
 charts=$(echo "$body" | sed -n 's/.*data-charts="\([0-9]*\)".*/\1/p')
-[ "${charts:-0}" -ge 2 ] || { echo "check_report: only ${charts:-0} charts drawn" >&2; exit 1; }
-"${chrome[@]}" --window-size=1200,2400 --screenshot="$(pwd)/target/ci-report.png" "$url" 2> /dev/null
-[ -s target/ci-report.png ] || { echo "check_report: no screenshot" >&2; exit 1; }
+[ "${charts:-0}" -ge "$min_charts" ] || { echo "check_report: only ${charts:-0} charts drawn" >&2; exit 1; }
+rm -f "$shot"
+"${chrome[@]}" --window-size=1200,2400 --screenshot="$(realpath -m "$shot")" "$url" 2> /dev/null
+[ -s "$shot" ] || { echo "check_report: no screenshot" >&2; exit 1; }
 rm -rf "$profile"
-echo "check_report: $charts charts, no script errors; screenshot target/ci-report.png"
+echo "check_report: $charts charts, no script or console errors; screenshot $shot"

@@ -5,7 +5,7 @@
 //! folder; [`crate::soil_report`] those of the compression test, the fit and the sweep.
 //!
 //! The page checks itself when it opens: it counts the charts it drew and the script errors
-//! it saw, and says so in `<body data-report-status="ok" data-charts="N">` (or `"errors"`),
+//! and console errors it saw, and says so in `<body data-report-status="ok" data-charts="N">` (or `"errors"`),
 //! which the headless-browser check of `.ci/run` reads.
 
 use base64::Engine;
@@ -36,6 +36,8 @@ const DRAW: &str = r#"
 (function(){
   var errors=[];
   window.addEventListener('error',function(e){errors.push(String(e.message));});
+  var consoleError=console.error;
+  console.error=function(){errors.push(Array.prototype.join.call(arguments,' '));consoleError.apply(console,arguments);};
   var drawn=0;
   function fmt(v){if(v===0)return '0';var a=Math.abs(v);
     return (a<1e-2||a>=1e5)?v.toExponential(2):String(+v.toPrecision(4));}

@@ -124,3 +124,46 @@ pub(super) fn read<const D: usize>(dir: &Path, id: &Identity) -> Result<Checkpoi
     }
     Ok(checkpoint)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn dam_break() -> Case {
+        let text = crate::cases::find("dam-break").unwrap();
+        Case::from_toml(text, "dam-break").unwrap()
+    }
+
+    /// A checkpoint written by another version, one that is not a checkpoint and one cut
+    /// short are each refused with a message that says which.
+    #[test]
+    fn checkpoints_of_another_version_or_damaged_are_refused() {
+        let dir = std::env::temp_dir().join(format!("jetgrout-checkpoint-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let case = dam_break();
+        let id = Identity::new(&case, None, 0.05);
+        let path = dir.join(CHECKPOINT);
+        let refusal = |bytes: &[u8]| {
+            std::fs::write(&path, bytes).unwrap();
+            read::<2>(&dir, &id)
+                .err()
+                .map(|e| e.to_string())
+                .unwrap_or_default()
+        };
+        let mut older = Header::new(&case, None, 0.05);
+        older.version = "0.0.9".into();
+        let bytes = postcard::to_extend(&older, MAGIC.to_vec()).unwrap();
+        let e = refusal(&bytes);
+        assert!(
+            e.contains(
+                "written by jetgrout 0.0.9 (checkpoint format 1), and this is jetgrout 0.1.0"
+            ),
+            "{e}"
+        );
+        assert!(refusal(b"PK\x03\x04 a zip file").contains("not a jetgrout checkpoint"));
+        let ours = postcard::to_extend(&id.0, MAGIC.to_vec()).unwrap();
+        let e = refusal(&ours);
+        assert!(e.contains("it is damaged"), "{e}");
+        std::fs::remove_dir_all(&dir).ok();
+    }
+}
