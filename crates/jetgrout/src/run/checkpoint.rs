@@ -154,12 +154,11 @@ mod tests {
         older.version = "0.0.9".into();
         let bytes = postcard::to_extend(&older, MAGIC.to_vec()).unwrap();
         let e = refusal(&bytes);
-        assert!(
-            e.contains(
-                "written by jetgrout 0.0.9 (checkpoint format 1), and this is jetgrout 0.1.0"
-            ),
-            "{e}"
+        let expected = format!(
+            "written by jetgrout 0.0.9 (checkpoint format {FORMAT}), and this is jetgrout {}",
+            env!("CARGO_PKG_VERSION")
         );
+        assert!(e.contains(&expected), "{e}");
         assert!(refusal(b"PK\x03\x04 a zip file").contains("not a jetgrout checkpoint"));
         let ours = postcard::to_extend(&id.0, MAGIC.to_vec()).unwrap();
         let e = refusal(&ours);
