@@ -8,18 +8,19 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-/// The embedded `jet-grouting` case cut to 24 ms, with all three stages in it: the rod
-/// bores for 12 ms with its water jets, lifts for 8 ms with slurry jets (at 0.5 m/s, so
-/// that its nozzles stay in the ground) and rests; VTU frames every 3 ms, CSV every 4 ms.
+/// The embedded `jet-grouting` case cut to 30 ms, with all three stages in it: the rod
+/// bores for 12 ms with its water jets, lifts for 12 ms with slurry jets (at 0.5 m/s, so
+/// that its nozzles stay in the ground) and rests for 6 ms, by when the slurry has made
+/// soilcrete; VTU frames every 3 ms, CSV every 5 ms.
 fn short_process() -> Case {
     let mut c = case("jet-grouting");
-    c.end_time_s = 0.024;
+    c.end_time_s = 0.03;
     c.vtk_every_s = Some(0.003);
-    c.csv_every_s = Some(0.004);
+    c.csv_every_s = Some(0.005);
     c.stages[0].duration_s = 0.012;
-    c.stages[1].duration_s = 0.008;
+    c.stages[1].duration_s = 0.012;
     c.stages[1].vertical_speed_m_per_s = 0.5;
-    c.stages[2].duration_s = 0.004;
+    c.stages[2].duration_s = 0.006;
     c
 }
 
@@ -53,15 +54,17 @@ fn run_until(c: &Case, out: &Path, resume: bool, stop_at: Option<u64>) -> String
     s.status
 }
 
-/// Every file of `dir` (relative paths), but the checkpoint, the summary (whose wall times
-/// differ) and the manifest (whose order differs).
+/// Every file of `dir` (relative paths), but the checkpoint, the summary and the report
+/// (whose wall times differ) and the manifest (whose order differs).
 fn outputs(dir: &Path) -> Vec<PathBuf> {
     let mut files = Vec::new();
     for sub in ["", "vtk", "frames"] {
         for e in std::fs::read_dir(dir.join(sub)).unwrap() {
             let path = e.unwrap().path();
             let name = path.file_name().unwrap().to_str().unwrap().to_string();
-            if path.is_file() && ![CHECKPOINT, "summary.json", MANIFEST].contains(&name.as_str()) {
+            if path.is_file()
+                && ![CHECKPOINT, "summary.json", "report.html", MANIFEST].contains(&name.as_str())
+            {
                 files.push(Path::new(sub).join(name));
             }
         }
@@ -72,9 +75,9 @@ fn outputs(dir: &Path) -> Vec<PathBuf> {
 
 /// The short process (a moving rod, two nozzles, three stages, a soilcrete column) stopped
 /// in the boring stage and again in the lifting stage, and resumed each time, writes the
-/// same files as the same run in one go, byte for byte: `final.csv`, `column.csv`, every
-/// VTU and CSV frame, the PVD series, the frame times and the pictures; and its manifest
-/// lists the same files.
+/// same files as the same run in one go, byte for byte: `final.csv`, `column.csv` (with
+/// soilcrete in it), every VTU and CSV frame, the PVD series, the frame times, the step
+/// history and the pictures; and its manifest lists the same files.
 #[test]
 fn a_stopped_and_resumed_run_finishes_bit_identical() {
     let c = short_process();
@@ -88,11 +91,15 @@ fn a_stopped_and_resumed_run_finishes_bit_identical() {
     for needed in [
         "final.csv",
         "column.csv",
-        "vtk/frame_00008.vtu",
+        "steps.csv",
+        "top_view.png",
+        "vtk/frame_00010.vtu",
         "frames/times.csv",
     ] {
         assert!(files.contains(&PathBuf::from(needed)), "{needed} missing");
     }
+    let column = std::fs::read_to_string(whole.join("column.csv")).unwrap();
+    assert!(column.lines().count() > 1, "no soilcrete: {column}");
     for f in &files {
         let (a, b) = (std::fs::read(whole.join(f)), std::fs::read(parts.join(f)));
         assert!(a.unwrap() == b.unwrap(), "{} differs", f.display());
