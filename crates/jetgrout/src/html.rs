@@ -38,7 +38,7 @@ const DRAW: &str = r#"
   window.addEventListener('error',function(e){errors.push(String(e.message));});
   var consoleError=console.error;
   console.error=function(){errors.push(Array.prototype.join.call(arguments,' '));consoleError.apply(console,arguments);};
-  var drawn=0;
+  var drawn=0,plots=[];
   function fmt(v){if(v===0)return '0';var a=Math.abs(v);
     return (a<1e-2||a>=1e5)?v.toExponential(2):String(+v.toPrecision(4));}
   function ticks(u,splits){return splits.map(fmt);}
@@ -53,14 +53,20 @@ const DRAW: &str = r#"
       var opts={width:Math.min(el.clientWidth||900,1050),height:320,title:c.title,series:series,
         scales:{x:{time:false},y:{distr:c.log_y?3:1}},
         axes:[{label:c.x,values:ticks},{label:c.y,size:70,values:ticks}]};
-      new uPlot(opts,c.data,el);
-      drawn++;
+      plots.push([c.title,new uPlot(opts,c.data,el)]);
     }catch(e){errors.push(String(e));}
   });
-  var b=document.body;
-  b.dataset.charts=String(drawn);
-  b.dataset.reportStatus=errors.length?'errors':'ok';
-  if(errors.length){var p=document.getElementById('report-errors');p.textContent='Script errors: '+errors.join('; ');}
+  // Once laid out: a plot area that did not size (a scale it could not range) is an error.
+  setTimeout(function(){
+    plots.forEach(function(p){
+      var area=p[1].over.getBoundingClientRect();
+      if(area.width>50&&area.height>50)drawn++;else errors.push('chart "'+p[0]+'" has no plot area');
+    });
+    var b=document.body;
+    b.dataset.charts=String(drawn);
+    b.dataset.reportStatus=errors.length?'errors':'ok';
+    if(errors.length){document.getElementById('report-errors').textContent='Script errors: '+errors.join('; ');}
+  },100);
 })();
 "#;
 
@@ -252,12 +258,21 @@ impl Page {
         let id = format!("chart-{}", self.charts);
         self.charts += 1;
         let labels: Vec<String> = chart.series.iter().map(|(l, _)| json_string(l)).collect();
+        // A log axis only for positive data spanning more than a decade: uPlot cannot size
+        // a log axis whose data is one value.
+        let ys = chart.series.iter().flat_map(|(_, p)| p.iter().map(|q| q.1));
+        let (lo, hi) = ys
+            .filter(|y| y.is_finite())
+            .fold((f64::INFINITY, 0.0f64), |(lo, hi), y| {
+                (lo.min(y), hi.max(y))
+            });
+        let log_y = chart.log_y && lo > 0.0 && hi > 10.0 * lo;
         let spec = format!(
             "{{\"title\":{},\"x\":{},\"y\":{},\"log_y\":{},\"points\":{},\"labels\":[{}],\"data\":{}}}",
             json_string(&chart.title),
             json_string(&chart.x_label),
             json_string(&chart.y_label),
-            chart.log_y,
+            log_y,
             chart.points,
             labels.join(","),
             chart.data_json()
@@ -325,6 +340,15 @@ mod tests {
         assert!(html.contains("uPlot"));
         assert!(!html.contains("src=\"http") && !html.contains("href=\"http"));
         assert_eq!(page.chart_count(), 1);
+        // A log axis for data over decades, a linear one for data of one value.
+        let mut log = Chart::new("dt", "t", "dt").series("a", vec![(0.0, 1e-6), (1.0, 1e-3)]);
+        log.log_y = true;
+        let mut flat = Chart::new("dt", "t", "dt").series("a", vec![(0.0, 1e-3), (1.0, 1e-3)]);
+        flat.log_y = true;
+        page.chart(&log);
+        page.chart(&flat);
+        let html = page.html();
+        assert_eq!(html.matches("\"log_y\":true").count(), 1);
     }
 
     #[test]

@@ -193,6 +193,14 @@ fn read_stl(
     };
     let base = Path::new(c.name).parent().unwrap_or(Path::new("."));
     let path = base.join(file.get_ref());
+    // Only a regular file: a device or a pipe (`/dev/zero`) would be read forever.
+    if path.exists() && !path.is_file() {
+        return c.err(
+            &key("file"),
+            file.span(),
+            format!("{} is not a regular file", path.display()),
+        );
+    }
     let mut reader = match std::fs::File::open(&path) {
         Ok(f) => std::io::BufReader::new(f),
         Err(e) => {

@@ -469,6 +469,11 @@ fn stl_walls_are_read_scaled_and_checked() {
         e.contains("region[0].file") && e.contains("cannot open"),
         "{e}"
     );
+    // A device would be read forever: only a regular file is opened.
+    let e = Case::from_toml(&stl_case(&dir, "/dev/zero"), &name)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("/dev/zero is not a regular file"), "{e}");
     let e = Case::from_toml(&stl_case(&dir, "open.stl"), &name)
         .unwrap_err()
         .to_string();
