@@ -39,8 +39,9 @@ const DRAW: &str = r#"
   var consoleError=console.error;
   console.error=function(){errors.push(Array.prototype.join.call(arguments,' '));consoleError.apply(console,arguments);};
   var drawn=0,plots=[];
-  function fmt(v){if(v===0)return '0';var a=Math.abs(v);
+  function fmt(v){if(v==null)return '';if(v===0)return '0';var a=Math.abs(v);
     return (a<1e-2||a>=1e5)?v.toExponential(2):String(+v.toPrecision(4));}
+  // A log axis leaves the splits it does not label null.
   function ticks(u,splits){return splits.map(fmt);}
   var colours=['#1f77b4','#d62728','#2ca02c','#ff7f0e','#9467bd','#8c564b','#e377c2','#17becf','#7f7f7f','#bcbd22'];
   document.querySelectorAll('script[type="application/json"][data-chart]').forEach(function(s){
