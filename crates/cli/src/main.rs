@@ -203,6 +203,7 @@ fn main() -> ExitCode {
     }
 }
 
+/// The text of an embedded case.
 fn embedded_text(name: &str) -> Result<&'static str, String> {
     cases::find(name).ok_or_else(|| {
         format!(
@@ -212,8 +213,13 @@ fn embedded_text(name: &str) -> Result<&'static str, String> {
     })
 }
 
-fn embedded(name: &str) -> Result<Case, String> {
-    Case::from_toml(embedded_text(name)?, name).map_err(|e| e.to_string())
+/// An embedded case, read, with its text.
+fn embedded(name: &str) -> Result<(Case, &'static str), String> {
+    let text = embedded_text(name)?;
+    Ok((
+        Case::from_toml(text, name).map_err(|e| e.to_string())?,
+        text,
+    ))
 }
 
 /// The command line as typed, with the program named `jetgrout`, for the reports.
@@ -234,27 +240,25 @@ pub fn command_line() -> String {
 fn execute(command: Command) -> Result<(), Failure> {
     let done: Result<(), String> = match command {
         Command::Run { case, args } => {
-            let (text, source, command) = match case {
-                Some(path) => (
-                    std::fs::read_to_string(&path)
-                        .map_err(|e| format!("cannot read case file {}: {e}", path.display()))?,
-                    path.display().to_string(),
-                    format!("jetgrout run {}", path.display()),
-                ),
-                None => (
-                    embedded_text(cases::DEFAULT)?.to_string(),
-                    cases::DEFAULT.to_string(),
-                    "jetgrout run".to_string(),
-                ),
+            let (case, text, source, command) = match case {
+                Some(path) => {
+                    let (case, text) = Case::from_file(&path).map_err(|e| e.to_string())?;
+                    let source = path.display().to_string();
+                    let command = format!("jetgrout run {source}");
+                    (case, text, source, command)
+                }
+                None => {
+                    let (case, text) = embedded(cases::DEFAULT)?;
+                    let source = cases::DEFAULT.to_string();
+                    (case, text.to_string(), source, "jetgrout run".to_string())
+                }
             };
-            let case = Case::from_toml(&text, &source).map_err(|e| e.to_string())?;
             return run_case(&case, &args, &command, (text, source));
         }
         Command::Demo { name, args } => {
-            let text = embedded_text(&name)?.to_string();
-            let case = embedded(&name)?;
+            let (case, text) = embedded(&name)?;
             let resume = format!("jetgrout demo {name}");
-            return run_case(&case, &args, &resume, (text, name));
+            return run_case(&case, &args, &resume, (text.to_string(), name));
         }
         Command::Report { dir } => {
             let html = jetgrout::run::report::page(&dir, None)?;
@@ -268,20 +272,14 @@ fn execute(command: Command) -> Result<(), Failure> {
             action: CaseAction::List,
         } => {
             for name in cases::names() {
-                println!("{name:16} {}", embedded(name)?.description);
+                println!("{name:16} {}", embedded(name)?.0.description);
             }
             Ok(())
         }
         Command::Case {
             action: CaseAction::Show { name },
         } => {
-            let text = cases::find(&name).ok_or_else(|| {
-                format!(
-                    "no embedded case \"{name}\" (available: {})",
-                    cases::names().join(", ")
-                )
-            })?;
-            print!("{text}");
+            print!("{}", embedded_text(&name)?);
             Ok(())
         }
         Command::Bench { quick, json } => bench::run(quick, json),

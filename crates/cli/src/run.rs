@@ -18,10 +18,10 @@ pub struct RunArgs {
     /// that started it; it finishes as the run would have without the stop, bit for bit.
     #[arg(long, value_name = "DIR", conflicts_with = "overwrite")]
     resume: Option<PathBuf>,
-    /// Write a checkpoint every this much wall time, e.g. "10 min" or "30 s" (runs also
-    /// write one when stopped and at their end).
-    #[arg(long, value_name = "TIME", default_value = "10 min")]
-    checkpoint_every: String,
+    /// Write a checkpoint every this much wall time, e.g. "30 s" (default "10 min"; runs
+    /// also write one when stopped and at their end).
+    #[arg(long, value_name = "TIME")]
+    checkpoint_every: Option<String>,
     /// Write CSV frames every this many simulated seconds (overrides the case file).
     #[arg(long, value_name = "SECONDS")]
     csv_every: Option<f64>,
@@ -37,6 +37,9 @@ pub struct RunArgs {
     #[arg(long)]
     accept_unconverged: bool,
 }
+
+/// The wall time between two checkpoints when `--checkpoint-every` is not given.
+const DEFAULT_CHECKPOINT_EVERY: &str = "10 min";
 
 /// Why the command failed, and its exit code: 2 for bad input or a run that blew up, 3 for
 /// a run whose solves did not all converge.
@@ -116,11 +119,10 @@ pub fn run_case(
     command: &str,
     case_file: (String, String),
 ) -> Result<(), Failure> {
-    // RunArgs::default() (the bare `jetgrout run`) leaves the flag's default unset.
-    let every = match args.checkpoint_every.as_str() {
-        "" => "10 min",
-        text => text,
-    };
+    let every = args
+        .checkpoint_every
+        .as_deref()
+        .unwrap_or(DEFAULT_CHECKPOINT_EVERY);
     let checkpoint_every_s = units::parse(every, Dimension::Time)
         .ok()
         .filter(|s| *s > 0.0 && s.is_finite())

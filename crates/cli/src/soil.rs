@@ -228,10 +228,7 @@ fn write_curve(path: &Path, curve: &[CurvePoint]) -> Result<(), String> {
 fn curve_series(label: String, curve: &[CurvePoint], style: Style) -> Series {
     Series {
         label,
-        points: curve
-            .iter()
-            .map(|c| (100.0 * c.strain, c.stress_pa / 1e3))
-            .collect(),
+        points: curve.iter().map(CurvePoint::percent_kpa).collect(),
         style,
     }
 }

@@ -26,9 +26,7 @@ pub struct Made<'a> {
 }
 
 fn curve(c: &[CurvePoint]) -> Vec<(f64, f64)> {
-    c.iter()
-        .map(|p| (100.0 * p.strain, p.stress_pa / 1e3))
-        .collect()
+    c.iter().map(CurvePoint::percent_kpa).collect()
 }
 
 fn parameters(p: &mut Page, s: &SoilParameters) {

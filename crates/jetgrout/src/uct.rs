@@ -102,6 +102,13 @@ pub struct CurvePoint {
     pub bottom_stress_pa: f64,
 }
 
+impl CurvePoint {
+    /// The point as the plots and reports draw it: (strain in %, stress in kPa).
+    pub fn percent_kpa(&self) -> (f64, f64) {
+        (100.0 * self.strain, self.stress_pa / 1e3)
+    }
+}
+
 /// The outcome of a virtual UCT.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct UctResult {
@@ -221,7 +228,7 @@ fn build<const D: usize>(
     // The engine's default kernels; the domain is set once the platens are sized.
     let mut config = Config::new(Domain::<D>::new(Vect::<D>::zeros(), Vect::<D>::zeros()), l0);
     let re_max = config.kernel.re_max();
-    let thickness = geometry::wall_depth(re_max, l0).ceil() * l0;
+    let thickness = geometry::wall_thickness(re_max, l0);
     // The platens reach a radius beyond the specimen for the barrelling of large strains.
     let reach = 1.6 * r + 2.0 * l0;
     // The lattice points lie at (k + 1/2) l0; an axis through one of them puts particle

@@ -148,6 +148,23 @@ impl<const D: usize> Shape<D> {
         }
     }
 
+    /// The first axis along which the shape (tank walls `wall_thickness` thick included)
+    /// reaches outside `domain`, beyond a tolerance of 1e-9 of the spacing (or of 1 m); an
+    /// open tank's top, which reaches up to the domain's top, is not outside.
+    pub fn axis_outside(
+        &self,
+        domain: &Domain<D>,
+        wall_thickness: f64,
+        spacing: f64,
+    ) -> Option<usize> {
+        let (lo, hi) = self.bounds(wall_thickness);
+        let tol = 1e-9 * spacing.max(1.0);
+        (0..D).find(|&a| {
+            let top_open = hi[a].is_infinite();
+            lo[a] < domain.min[a] - tol || (!top_open && hi[a] > domain.max[a] + tol)
+        })
+    }
+
     /// Volume (area in 2D) of the region, tank walls included.
     pub fn volume(&self, wall_thickness: f64, domain: &Domain<D>) -> f64 {
         let (lo, hi) = self.bounds(wall_thickness);
@@ -207,6 +224,11 @@ pub fn wall_depth(re_max: f64, spacing: f64) -> f64 {
     re_max / spacing + 0.5
 }
 
+/// How thick [`fill`] builds walls (m): [`wall_depth`] rounded up to whole spacings.
+pub fn wall_thickness(re_max: f64, spacing: f64) -> f64 {
+    wall_depth(re_max, spacing).ceil() * spacing
+}
+
 /// Fills the regions on the lattice of spacing `l0`. Later fluid (and void) regions take
 /// precedence over earlier ones; walls take precedence over fluid. Wall particles within
 /// √D·l0 of open space become [`Kind::Wall`], deeper ones [`Kind::Dummy`] up to
@@ -220,17 +242,12 @@ pub fn fill<const D: usize>(
     regions: &[Region<D>],
 ) -> Result<Particles<D>, GeometryError> {
     let depth = wall_depth(re_max, spacing);
-    let thickness = depth.ceil() * spacing;
-    for (index, r) in regions.iter().enumerate() {
-        let (lo, hi) = r.shape.bounds(thickness);
-        let tol = 1e-9 * spacing.max(1.0);
-        let outside = (0..D).any(|a| {
-            let top_open = hi[a].is_infinite();
-            lo[a] < domain.min[a] - tol || (!top_open && hi[a] > domain.max[a] + tol)
-        });
-        if outside {
-            return Err(GeometryError::OutsideDomain { index });
-        }
+    let thickness = wall_thickness(re_max, spacing);
+    if let Some(index) = regions
+        .iter()
+        .position(|r| r.shape.axis_outside(domain, thickness, spacing).is_some())
+    {
+        return Err(GeometryError::OutsideDomain { index });
     }
     let walls: Vec<&Region<D>> = regions.iter().filter(|r| r.role == Role::Wall).collect();
     let solid = |p: &Vect<D>| walls.iter().any(|r| r.shape.contains(p, thickness));
@@ -291,7 +308,7 @@ pub fn estimate_count<const D: usize>(
     re_max: f64,
     regions: &[Region<D>],
 ) -> f64 {
-    let thickness = wall_depth(re_max, spacing).ceil() * spacing;
+    let thickness = wall_thickness(re_max, spacing);
     regions
         .iter()
         .map(|r| r.shape.volume(thickness, domain))

@@ -68,16 +68,17 @@ pub(super) fn check_limits(c: &Checker, raw: &RawCase, case: &Case) -> Result<()
             ),
         );
     }
-    // Tank walls reach as deep as the set-up builds them (geometry::fill's check).
-    let thickness = mps::geometry::wall_depth(reach, case.spacing_m).ceil() * case.spacing_m;
+    // Tank walls as thick as the set-up builds them, and geometry::fill's own test.
+    let thickness = mps::geometry::wall_thickness(reach, case.spacing_m);
     for (k, (region, raw_r)) in case.regions.iter().zip(raw.regions.get_ref()).enumerate() {
         if region.kind == RegionKind::Outlet {
             continue;
         }
-        let (r_lo, r_hi) = region.shape.bounds(case.dimension, thickness);
-        let tol = 1e-9 * case.spacing_m.max(1.0);
-        if let Some(a) = (0..case.dimension)
-            .find(|&a| r_lo[a] < lo[a] - tol || (r_hi[a].is_finite() && r_hi[a] > hi[a] + tol))
+        let domain = (lo.as_slice(), hi.as_slice());
+        if let Some((a, r_lo, r_hi)) =
+            region
+                .shape
+                .outside(case.dimension, domain, thickness, case.spacing_m)
         {
             let walls = if matches!(region.shape, RegionShape::Tank { .. }) {
                 format!(", its walls {thickness} m thick included")
@@ -90,8 +91,8 @@ pub(super) fn check_limits(c: &Checker, raw: &RawCase, case: &Case) -> Result<()
                 format!(
                     "({}) reaches {} to {} m along axis {a}{walls}, outside [domain] ({} to {} m); widen the domain or move the region",
                     region.shape.describe(),
-                    r_lo[a],
-                    r_hi[a],
+                    r_lo,
+                    r_hi,
                     lo[a],
                     hi[a]
                 ),

@@ -41,13 +41,14 @@ pub enum CaseError {
 }
 
 impl Case {
-    /// Reads a case file from disk.
-    pub fn from_file(path: &std::path::Path) -> Result<Case, CaseError> {
+    /// Reads a case file from disk; returns the case and the file's text (which a run keeps
+    /// beside its outputs).
+    pub fn from_file(path: &std::path::Path) -> Result<(Case, String), CaseError> {
         let text = std::fs::read_to_string(path).map_err(|e| CaseError::Read {
             path: path.display().to_string(),
             reason: e.to_string(),
         })?;
-        Case::from_toml(&text, &path.display().to_string())
+        Ok((Case::from_toml(&text, &path.display().to_string())?, text))
     }
 
     /// Parses and checks case text; `source_name` appears in error messages.

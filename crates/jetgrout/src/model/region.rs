@@ -1,8 +1,8 @@
 //! Regions: where a case puts fluid, walls, voids and outlets.
 
-use mps::Vect;
 use mps::geometry::Shape;
 use mps::mesh::TriangleMesh;
+use mps::{Domain, Vect};
 use std::sync::Arc;
 
 /// The geometry of a region, in SI units.
@@ -69,16 +69,31 @@ impl RegionShape {
         }
     }
 
-    /// The bounding box (`wall_thickness` around a tank; an open tank reaches up to
-    /// infinity), as the engine's set-up computes it.
-    pub fn bounds(&self, dimension: usize, wall_thickness: f64) -> (Vec<f64>, Vec<f64>) {
-        fn of<const D: usize>(s: &RegionShape, t: f64) -> (Vec<f64>, Vec<f64>) {
-            let (lo, hi) = s.to_engine::<D>().bounds(t);
-            (lo.iter().copied().collect(), hi.iter().copied().collect())
+    /// Where the shape reaches outside the box `min..max` of a `dimension`-D domain, by the
+    /// engine's own test ([`Shape::axis_outside`]): the axis, and the shape's extent along
+    /// it (tank walls `wall_thickness` thick included).
+    pub fn outside(
+        &self,
+        dimension: usize,
+        (min, max): (&[f64], &[f64]),
+        wall_thickness: f64,
+        spacing: f64,
+    ) -> Option<(usize, f64, f64)> {
+        fn of<const D: usize>(
+            s: &RegionShape,
+            (min, max): (&[f64], &[f64]),
+            t: f64,
+            spacing: f64,
+        ) -> Option<(usize, f64, f64)> {
+            let vect = |v: &[f64]| Vect::<D>::from_iterator(v.iter().copied());
+            let shape = s.to_engine::<D>();
+            let a = shape.axis_outside(&Domain::new(vect(min), vect(max)), t, spacing)?;
+            let (lo, hi) = shape.bounds(t);
+            Some((a, lo[a], hi[a]))
         }
         match dimension {
-            2 => of::<2>(self, wall_thickness),
-            _ => of::<3>(self, wall_thickness),
+            2 => of::<2>(self, (min, max), wall_thickness, spacing),
+            _ => of::<3>(self, (min, max), wall_thickness, spacing),
         }
     }
 

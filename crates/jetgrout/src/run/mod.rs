@@ -306,6 +306,8 @@ fn run_dim<const D: usize>(
         }
     }
     let steps = sim.steps();
+    let (cg_total, cg_max) = tally.history.pressure_iterations();
+    let (viscosity_total, viscosity_max) = tally.history.viscosity_iterations();
     let summary = Summary {
         case: case.name.clone(),
         dimension: D,
@@ -337,17 +339,17 @@ fn run_dim<const D: usize>(
             0.0
         },
         mean_cg_iterations: if steps > 0 {
-            tally.cg_total as f64 / steps as f64
+            cg_total as f64 / steps as f64
         } else {
             0.0
         },
-        max_cg_iterations: tally.cg_max,
+        max_cg_iterations: cg_max,
         mean_viscosity_iterations: if steps > 0 {
-            tally.viscosity_total as f64 / steps as f64
+            viscosity_total as f64 / steps as f64
         } else {
             0.0
         },
-        max_viscosity_iterations: tally.viscosity_max,
+        max_viscosity_iterations: viscosity_max,
         max_cg_relative_residual: tally.residual_max,
         unconverged_solves: tally.unconverged,
         first_unconverged: tally.first_unconverged.clone(),

@@ -13,6 +13,13 @@ pub(super) struct Outputs {
     pub(super) cursors: Cursors,
 }
 
+/// The header of `frames/times.csv`, and its line for CSV frame `k` at time `t_s`.
+const TIMES_HEADER: &str = "frame,time_s\n";
+
+fn times_line(k: usize, t_s: f64) -> String {
+    format!("{k},{t_s}\n")
+}
+
 pub(super) fn io_err(path: &Path) -> impl Fn(std::io::Error) -> RunError + '_ {
     move |e| RunError::Output {
         path: path.display().to_string(),
@@ -31,7 +38,7 @@ impl Outputs {
         }
         if csv {
             let t = folder.file("frames/times.csv")?;
-            std::fs::write(&t, "frame,time_s\n").map_err(io_err(&t))?;
+            std::fs::write(&t, TIMES_HEADER).map_err(io_err(&t))?;
         }
         Ok(Self {
             folder,
@@ -49,9 +56,9 @@ impl Outputs {
         }
         let times = folder.dir().join("frames/times.csv");
         if times.is_file() {
-            let mut text = String::from("frame,time_s\n");
+            let mut text = String::from(TIMES_HEADER);
             for (k, t) in cursors.csv.iter().enumerate() {
-                text += &format!("{k},{t}\n");
+                text += &times_line(k, *t);
             }
             std::fs::write(&times, text).map_err(io_err(&times))?;
         }
@@ -79,7 +86,7 @@ impl Outputs {
             .file(&format!("frames/frame_{:05}.csv", self.cursors.csv.len()))?;
         csv::write(&path, &frame(sim, &[])).map_err(io_err(&path))?;
         let times = self.folder.file("frames/times.csv")?;
-        let line = format!("{},{}\n", self.cursors.csv.len(), sim.time_s());
+        let line = times_line(self.cursors.csv.len(), sim.time_s());
         use std::io::Write;
         std::fs::OpenOptions::new()
             .append(true)

@@ -147,7 +147,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Simulation<D>, RunError> {
                 format!(
                 "region[{index}] ({}) lies outside the domain (tank walls add {:.4} m around the tank)",
                 case.regions[index].shape.describe(),
-                geometry::wall_depth(kernel.re_max(), case.spacing_m).ceil() * case.spacing_m
+                geometry::wall_thickness(kernel.re_max(), case.spacing_m)
             )
             }
             GeometryError::NoFluid => "no fluid particle: every fluid region lies inside a wall or outside the domain".into(),

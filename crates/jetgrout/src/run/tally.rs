@@ -31,16 +31,13 @@ pub struct Unconverged {
     pub relative_residual: f64,
 }
 
-/// The solver statistics and wall time of a run so far.
+/// The solver statistics and wall time of a run so far (the iteration totals and maxima
+/// are the step history's, [`History::pressure_iterations`]).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub(super) struct Tally {
-    pub(super) cg_total: u64,
-    pub(super) cg_max: usize,
     pub(super) residual_max: f64,
     pub(super) unconverged: u64,
     pub(super) first_unconverged: Option<Unconverged>,
-    pub(super) viscosity_total: u64,
-    pub(super) viscosity_max: usize,
     /// Σ particles over the steps taken.
     pub(super) particle_steps: f64,
     /// Wall time of the earlier sessions of a resumed run (s).
@@ -55,15 +52,9 @@ impl Tally {
     pub(super) fn record(&mut self, r: &StepReport, particles: usize) {
         self.history.record(r);
         self.particle_steps += particles as f64;
-        self.cg_total += r.pressure.iterations as u64;
-        self.cg_max = self.cg_max.max(r.pressure.iterations);
         self.residual_max = self.residual_max.max(r.pressure.relative_residual);
         self.unconverged += u64::from(!r.pressure.converged);
-        if let Some(v) = r.viscosity {
-            self.viscosity_total += v.iterations as u64;
-            self.viscosity_max = self.viscosity_max.max(v.iterations);
-            self.unconverged += u64::from(!v.converged);
-        }
+        self.unconverged += u64::from(r.viscosity.is_some_and(|v| !v.converged));
         let solves = [
             (Solve::Pressure, Some(r.pressure)),
             (Solve::Viscosity, r.viscosity),
@@ -181,6 +172,21 @@ impl History {
         }
     }
 
+    /// The PPE iterations of all steps: their sum and the largest.
+    pub(super) fn pressure_iterations(&self) -> (u64, usize) {
+        let sum = self.bins.iter().map(|b| b.cg_sum).sum();
+        (sum, self.bins.iter().map(|b| b.cg_max).max().unwrap_or(0))
+    }
+
+    /// The implicit viscosity's iterations of all steps: their sum and the largest.
+    pub(super) fn viscosity_iterations(&self) -> (u64, usize) {
+        let sum = self.bins.iter().map(|b| b.viscosity_sum).sum();
+        (
+            sum,
+            self.bins.iter().map(|b| b.viscosity_max).max().unwrap_or(0),
+        )
+    }
+
     /// The history as CSV, one line a bin.
     pub(super) fn csv(&self) -> String {
         let mut text = String::from(
@@ -232,6 +238,8 @@ mod tests {
         assert_eq!(h.bins.iter().map(|b| b.steps).sum::<u64>(), 5_000);
         assert_eq!(h.per_bin, 4);
         assert_eq!(h.bins.iter().map(|b| b.cg_max).max(), Some(6));
+        let expected: u64 = (0..5_000u64).map(|k| k % 7).sum();
+        assert_eq!(h.pressure_iterations(), (expected, 6));
         let smallest = h.bins.iter().map(|b| b.dt_min_s).fold(1.0, f64::min);
         assert_eq!(smallest, 1e-6);
         assert_eq!(h.csv().lines().count(), h.bins.len() + 1);
