@@ -2,7 +2,8 @@
 //! 2D dam break at 10, 5 and 2.5 mm, the 3D dam break at 12.5 mm, the 3D tank with the
 //! Table 2 materials (the rigid ground, 8.5e7 Pa·s), the default jet grouting case and the
 //! compression test, on all cores. Fixed end times keep each run to seconds; `--json`
-//! prints one object a case, with the keys of `summary.json`.
+//! prints one object a case, with the keys of `summary.json`; `--multigrid` preconditions
+//! the PPE of the case runs by multigrid.
 
 use jetgrout::cases;
 use jetgrout::model::Case;
@@ -40,7 +41,7 @@ struct Row {
     simulated_s_per_wall_s: f64,
 }
 
-pub fn run(quick: bool, json: bool) -> Result<(), String> {
+pub fn run(quick: bool, json: bool, multigrid: bool) -> Result<(), String> {
     let dir = std::env::temp_dir().join(format!("jetgrout-bench-{}", std::process::id()));
     let mut rows = Vec::new();
     if !json {
@@ -79,6 +80,7 @@ pub fn run(quick: bool, json: bool) -> Result<(), String> {
         let text = cases::find(name).ok_or_else(|| format!("no embedded case {name}"))?;
         let mut case = Case::from_toml(text, name).map_err(|e| e.to_string())?;
         case.spacing_m = spacing;
+        case.numerics.ppe_multigrid = multigrid;
         case.end_time_s = if quick { end / 10.0 } else { end };
         case.vtk_every_s = Some(case.end_time_s * 2.0);
         let opts = RunOptions {

@@ -127,6 +127,10 @@ enum Command {
         /// One JSON object a case, with the keys of summary.json.
         #[arg(long)]
         json: bool,
+        /// Precondition the PPE by one multigrid V-cycle instead of Jacobi (the case key
+        /// `ppe_preconditioner = "multigrid"`), to compare the two.
+        #[arg(long)]
+        multigrid: bool,
     },
 }
 
@@ -282,7 +286,11 @@ fn execute(command: Command) -> Result<(), Failure> {
             print!("{}", embedded_text(&name)?);
             Ok(())
         }
-        Command::Bench { quick, json } => bench::run(quick, json),
+        Command::Bench {
+            quick,
+            json,
+            multigrid,
+        } => bench::run(quick, json, multigrid),
         Command::Plot(a) => plot::plot(&a),
         Command::Uct { soil, args } => soil::run_uct(&soil, &args),
         Command::Spray { jet, json } => spray(&jet, json),

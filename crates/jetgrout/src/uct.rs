@@ -284,6 +284,7 @@ fn build<const D: usize>(
     config.viscosity = mps::simulation::ViscosityScheme::Implicit(mps::solve::SolverSettings {
         relative_tolerance: 1e-8,
         max_iterations: 20_000,
+        preconditioner: mps::solve::Preconditioner::Jacobi,
     });
     let materials = vec![
         Material::new("soil", s.density_kg_per_m3, *soil),

@@ -102,6 +102,7 @@ impl<const D: usize> Config<D> {
             viscosity: ViscosityScheme::Auto(SolverSettings {
                 relative_tolerance: 1e-8,
                 max_iterations: 5000,
+                preconditioner: Default::default(),
             }),
             viscous_form: ViscousForm::default(),
             viscous_warm_start: false,

@@ -86,6 +86,8 @@ pub(super) struct RawNumerics {
     pub(super) compressibility: Option<Q>,
     pub(super) ppe_tolerance: Option<Q>,
     pub(super) ppe_max_iterations: Option<Spanned<u32>>,
+    pub(super) ppe_preconditioner: Option<Spanned<String>>,
+    pub(super) viscosity_preconditioner: Option<Spanned<String>>,
     pub(super) clamp_negative_pressure: Option<bool>,
     pub(super) pressure_gradient: Option<Spanned<String>>,
     pub(super) wall_pressure: Option<Spanned<String>>,

@@ -245,6 +245,20 @@ pub(super) fn read_numerics(
             Some(v) => *v.get_ref() as usize,
             None => d.ppe_max_iterations,
         },
+        ppe_multigrid: c.either(
+            "numerics.ppe_preconditioner",
+            &n.ppe_preconditioner,
+            ("jacobi", "multigrid"),
+            d.ppe_multigrid,
+            "a preconditioner",
+        )?,
+        viscosity_multigrid: c.either(
+            "numerics.viscosity_preconditioner",
+            &n.viscosity_preconditioner,
+            ("jacobi", "multigrid"),
+            d.viscosity_multigrid,
+            "a preconditioner",
+        )?,
         clamp_negative_pressure: n
             .clamp_negative_pressure
             .unwrap_or(d.clamp_negative_pressure),

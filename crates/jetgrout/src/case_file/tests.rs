@@ -523,3 +523,16 @@ fn the_scheme_follows_the_materials_and_keys_override_it() {
     ));
     assert!(e.contains("numerics.density_relaxation"), "{e}");
 }
+
+#[test]
+fn the_preconditioners_are_read_and_a_wrong_one_is_named() {
+    let text = format!("{GOOD}[numerics]\nppe_preconditioner = \"multigrid\"\n");
+    let c = Case::from_toml(&text, "c.toml").unwrap();
+    assert!(c.numerics.ppe_multigrid && !c.numerics.viscosity_multigrid);
+    assert_eq!(c.numerics_overrides, vec!["ppe_preconditioner".to_string()]);
+    let e = error_of(&format!(
+        "{GOOD}[numerics]\nviscosity_preconditioner = \"amg\"\n"
+    ));
+    assert!(e.contains("numerics.viscosity_preconditioner"), "{e}");
+    assert!(e.contains("\"jacobi\" or \"multigrid\""), "{e}");
+}

@@ -36,6 +36,11 @@ pub struct Numerics {
     pub compressibility_per_pa: f64,
     pub ppe_tolerance: f64,
     pub ppe_max_iterations: usize,
+    /// `true`: the PPE's conjugate gradient is preconditioned by one multigrid V-cycle;
+    /// `false`: by Jacobi.
+    pub ppe_multigrid: bool,
+    /// The same for the implicit viscosity solve.
+    pub viscosity_multigrid: bool,
     pub clamp_negative_pressure: bool,
     /// `true`: the corrected gradient; `false`: Koshizuka's minimum-pressure gradient.
     pub corrected_gradient: bool,
@@ -75,6 +80,8 @@ impl Default for Numerics {
             compressibility_per_pa: 0.45e-9,
             ppe_tolerance: 1e-6,
             ppe_max_iterations: 2000,
+            ppe_multigrid: false,
+            viscosity_multigrid: false,
             clamp_negative_pressure: true,
             corrected_gradient: false,
             extrapolated_wall_pressure: false,

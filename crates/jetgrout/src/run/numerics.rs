@@ -2,6 +2,8 @@
 //! (case runs and the compression test), so that a named scheme means the same everywhere.
 
 use crate::model::Numerics;
+use mps::simulation::ViscosityScheme;
+use mps::solve::Preconditioner;
 use mps::terms::collision::Collision;
 use mps::terms::pressure::{PpeSource, PressureGradient, WallPressure};
 use mps::terms::repulsion::PairRepulsion;
@@ -12,6 +14,14 @@ use mps::{Config, Kernel};
 /// The engine kernels of `n` for spacing `l0` in `D` dimensions.
 pub fn kernel<const D: usize>(n: &Numerics, l0: f64) -> Kernel {
     Kernel::new(D, l0, n.re_number_density, n.re_laplacian)
+}
+
+fn preconditioner(multigrid: bool) -> Preconditioner {
+    if multigrid {
+        Preconditioner::Multigrid
+    } else {
+        Preconditioner::Jacobi
+    }
 }
 
 /// Sets every numerics field of `config` from `n`; what it does not cover (domain, time
@@ -31,6 +41,10 @@ pub fn configure<const D: usize>(n: &Numerics, l0: f64, config: &mut Config<D>) 
     config.pressure.compressibility_per_pa = n.compressibility_per_pa;
     config.pressure.solver.relative_tolerance = n.ppe_tolerance;
     config.pressure.solver.max_iterations = n.ppe_max_iterations;
+    config.pressure.solver.preconditioner = preconditioner(n.ppe_multigrid);
+    if let ViscosityScheme::Implicit(s) | ViscosityScheme::Auto(s) = &mut config.viscosity {
+        s.preconditioner = preconditioner(n.viscosity_multigrid);
+    }
     config.pressure.clamp_negative = n.clamp_negative_pressure;
     config.pressure.gradient = if n.corrected_gradient {
         PressureGradient::Corrected
@@ -81,5 +95,25 @@ mod tests {
         let mut configured = fresh.clone();
         configure(&Numerics::default(), l0, &mut configured);
         assert_eq!(configured, fresh);
+    }
+
+    #[test]
+    fn the_preconditioner_keys_reach_both_solvers() {
+        let l0 = 0.01;
+        let mut config = Config::<2>::new(Domain::new(Vect::zeros(), Vect::repeat(1.0)), l0);
+        let n = Numerics {
+            ppe_multigrid: true,
+            viscosity_multigrid: true,
+            ..Numerics::default()
+        };
+        configure(&n, l0, &mut config);
+        assert_eq!(
+            config.pressure.solver.preconditioner,
+            Preconditioner::Multigrid
+        );
+        let ViscosityScheme::Auto(s) = config.viscosity else {
+            panic!("{:?}", config.viscosity)
+        };
+        assert_eq!(s.preconditioner, Preconditioner::Multigrid);
     }
 }

@@ -9,6 +9,7 @@
 //! 3D: the Koshizuka geometry extruded; stable, no particle lost, energy never created.
 
 use crate::common::{case, run_to, save, save_csv};
+use jetgrout::model::Case;
 use jetgrout::plots::{Plot, Series, Style};
 use jetgrout::run::build;
 use mps::{Kind, Simulation};
@@ -78,12 +79,22 @@ fn front<const D: usize>(sim: &Simulation<D>) -> f64 {
 /// largest fluid speed (m/s) of the steps up to T = 2.6, before the front (Z ≈ 3) nears
 /// the far wall, whose impact throws up a jet.
 fn history(l0: f64, t_end: f64) -> (Vec<(f64, f64)>, f64) {
+    history_of(&at_spacing(l0), t_end)
+}
+
+/// The 2D dam break case at spacing `l0`.
+fn at_spacing(l0: f64) -> Case {
     let mut c = case("dam-break");
     c.spacing_m = l0;
     // Tank walls are four spacings thick: the domain ends at their outer faces.
     c.domain_min = vec![-4.0 * l0, -4.0 * l0];
     c.domain_max[0] = 1.0 + 4.0 * l0;
-    let mut sim = build::<2>(&c).unwrap();
+    c
+}
+
+/// [`history`] of the 2D dam break case `c`.
+fn history_of(c: &Case, t_end: f64) -> (Vec<(f64, f64)>, f64) {
+    let mut sim = build::<2>(c).unwrap();
     let scale = (2.0 * 9.81 / A).sqrt();
     let mut out = vec![(0.0, front(&sim))];
     let mut fastest: f64 = 0.0;
@@ -272,4 +283,42 @@ fn dam_break_2d_front_at_2_5_mm() {
         "{f10} m against {f} m"
     );
     assert!(speed < shallow_water_front_speed(), "{speed} m/s");
+}
+
+/// Mean PPE iterations a step of the 2D dam break at spacing `l0` over its first `steps`
+/// steps, on the multigrid preconditioner.
+fn multigrid_ppe_iterations(l0: f64, steps: usize) -> f64 {
+    let mut c = at_spacing(l0);
+    c.numerics.ppe_multigrid = true;
+    let mut sim = build::<2>(&c).unwrap();
+    let total: usize = (0..steps)
+        .map(|_| sim.step(1.0).unwrap().pressure.iterations)
+        .sum();
+    total as f64 / steps as f64
+}
+
+/// Issue 19: on the multigrid preconditioner (`ppe_preconditioner = "multigrid"`) the PPE
+/// takes at 2.5 mm at most 1.5 times the iterations it takes at 10 mm, at the same tolerance
+/// (Jacobi: 68.6 and 272 a step, 4.0 times; docs/performance.md), over the first steps,
+/// where the PPE is hardest.
+#[test]
+fn multigrid_ppe_iterations_hardly_grow_with_resolution() {
+    let coarse = multigrid_ppe_iterations(0.01, 20);
+    let fine = multigrid_ppe_iterations(0.0025, 5);
+    println!("multigrid PPE iterations a step: {coarse:.1} at 10 mm, {fine:.1} at 2.5 mm");
+    assert!(fine <= 1.5 * coarse, "{coarse} at 10 mm, {fine} at 2.5 mm");
+}
+
+/// The multigrid-preconditioned PPE gives the front at t = 0.2 s of the Jacobi one within
+/// 1e-5 (measured: 5e-7, both solves to the tolerance 1e-6).
+#[test]
+fn multigrid_ppe_leaves_the_dam_break_front_unchanged() {
+    let t_end = 0.2 * (2.0 * 9.81 / A).sqrt();
+    let jacobi = at_spacing(0.01);
+    let mut multigrid = jacobi.clone();
+    multigrid.numerics.ppe_multigrid = true;
+    let fj = history_of(&jacobi, t_end).0.last().unwrap().1;
+    let fm = history_of(&multigrid, t_end).0.last().unwrap().1;
+    println!("front at 0.2 s: Jacobi {fj:.7}, multigrid {fm:.7} (Z)");
+    assert!((fm / fj - 1.0).abs() < 1e-5, "{fj} against {fm}");
 }

@@ -71,6 +71,23 @@ impl<const D: usize> SpdMatrix for BlockCsr<D> {
             });
     }
 
+    fn entries(&self, i: usize, cols: &mut Vec<u32>, vals: &mut Vec<f64>) {
+        let (item, a) = (i / D, i % D);
+        let c = &self.chunks[item / BLOCK];
+        let k = item % BLOCK;
+        let (a0, e) = (c.row_start[k] as usize, c.row_start[k + 1] as usize);
+        for t in a0..e {
+            let j = c.col[t] as usize;
+            let v = &c.val[t * D * D + a * D..t * D * D + (a + 1) * D];
+            cols.extend((0..D).map(|b| (j * D + b) as u32));
+            vals.extend_from_slice(v);
+        }
+    }
+
+    fn block(&self) -> usize {
+        D
+    }
+
     /// The diagonal entries, from each block row's diagonal block (zero where it stores none).
     fn diagonal(&self, out: &mut Vec<f64>) {
         out.clear();

@@ -89,6 +89,14 @@ impl SpdMatrix for Csr {
             });
     }
 
+    fn entries(&self, i: usize, cols: &mut Vec<u32>, vals: &mut Vec<f64>) {
+        let c = &self.chunks[i / BLOCK];
+        let k = i % BLOCK;
+        let (a, e) = (c.row_start[k] as usize, c.row_start[k + 1] as usize);
+        cols.extend_from_slice(&c.col[a..e]);
+        vals.extend_from_slice(&c.val[a..e]);
+    }
+
     /// The diagonal entries (zero where a row stores none).
     fn diagonal(&self, out: &mut Vec<f64>) {
         out.clear();
@@ -130,6 +138,7 @@ mod tests {
         let s = SolverSettings {
             relative_tolerance: 1e-10,
             max_iterations: 10 * n,
+            preconditioner: Default::default(),
         };
         let stats = Pcg::default().solve(&a, &b, &mut x, s);
         assert!(stats.converged);

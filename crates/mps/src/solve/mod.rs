@@ -1,16 +1,22 @@
 //! Sparse symmetric positive-definite solves: matrices assembled block-parallel (scalar CSR,
-//! [`Csr`], and D × D block CSR, [`BlockCsr`]) and a Jacobi-preconditioned conjugate gradient
-//! (Hestenes & Stiefel 1952; Saad 2003, Alg. 9.1).
+//! [`Csr`], and D × D block CSR, [`BlockCsr`]) and a preconditioned conjugate gradient
+//! (Hestenes & Stiefel 1952; Saad 2003, Alg. 9.1), preconditioned by Jacobi or by one
+//! smoothed-aggregation multigrid V-cycle (`amg`).
 //!
 //! Written by hand because no Rust crate offers a parallel sparse matrix–vector product with
 //! CG (see shared/design/dependencies.md). Reductions sum fixed-size chunks in a fixed order,
 //! so the result does not depend on the thread count.
 
+mod amg;
 mod block_csr;
 mod csr;
+mod sparse;
 
 pub use block_csr::BlockCsr;
 pub use csr::Csr;
+
+use amg::Multigrid;
+use sparse::Sparse;
 
 use rayon::prelude::*;
 
@@ -21,6 +27,12 @@ pub trait SpdMatrix: Sync {
     fn mul(&self, x: &[f64], y: &mut [f64]);
     /// The diagonal entries, in row order.
     fn diagonal(&self, out: &mut Vec<f64>);
+    /// Pushes the columns and values of scalar row `i`.
+    fn entries(&self, i: usize, cols: &mut Vec<u32>, vals: &mut Vec<f64>);
+    /// Unknowns per node: the multigrid aggregates nodes, and keeps their components apart.
+    fn block(&self) -> usize {
+        1
+    }
 }
 
 /// Rows per partial sum of the reductions ([`dot`]): fixed, so that the sums, and with them
@@ -31,6 +43,12 @@ const CHUNK: usize = 2048;
 /// of work cost less than waking another thread (docs/performance.md). The sweep keeps the
 /// same chunks, so the sums do not change.
 const SERIAL_BELOW: usize = 32_768;
+
+/// The smallest number of items, of `item` entries each, a parallel sweep of `n` entries
+/// hands one thread: all of them below [`SERIAL_BELOW`].
+fn min_len(n: usize, item: usize) -> usize {
+    if n < SERIAL_BELOW { usize::MAX } else { item }
+}
 
 /// The smallest number of chunks a parallel sweep of `n` entries hands one thread.
 fn min_chunks(n: usize) -> usize {
@@ -54,6 +72,19 @@ pub struct SolverSettings {
     /// Stop when ‖r‖ ≤ tolerance · ‖b‖.
     pub relative_tolerance: f64,
     pub max_iterations: usize,
+    pub preconditioner: Preconditioner,
+}
+
+/// The preconditioner M of the conjugate gradient.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Preconditioner {
+    /// M = diag(A): cheapest a solve, but its iterations grow with the unknowns across.
+    #[default]
+    Jacobi,
+    /// One smoothed-aggregation multigrid V-cycle, rebuilt for each matrix: its iterations
+    /// hardly grow with resolution, but its set-up costs tens of Jacobi iterations
+    /// (docs/performance.md).
+    Multigrid,
 }
 
 /// What a solve did.
@@ -73,6 +104,7 @@ pub struct Pcg {
     p: Vec<f64>,
     q: Vec<f64>,
     inv_diag: Vec<f64>,
+    multigrid: Multigrid,
 }
 
 impl Pcg {
@@ -94,10 +126,16 @@ impl Pcg {
                 converged: true,
             };
         }
-        a.diagonal(&mut self.inv_diag);
-        self.inv_diag
-            .iter_mut()
-            .for_each(|d| *d = if *d > 0.0 { 1.0 / *d } else { 1.0 });
+        let multigrid = s.preconditioner == Preconditioner::Multigrid;
+        if multigrid {
+            let matrix = Sparse::build_unique(n, n, |i, c, v| a.entries(i, c, v));
+            self.multigrid.setup(matrix, a.block());
+        } else {
+            a.diagonal(&mut self.inv_diag);
+            self.inv_diag
+                .iter_mut()
+                .for_each(|d| *d = if *d > 0.0 { 1.0 / *d } else { 1.0 });
+        }
         for v in [&mut self.r, &mut self.z, &mut self.p, &mut self.q] {
             v.resize(n, 0.0);
         }
@@ -116,7 +154,11 @@ impl Pcg {
                 .with_min_len(min)
                 .for_each(|((z, r), d)| *z = r * d);
         };
-        precondition(&mut self.z, &self.r, &self.inv_diag);
+        if multigrid {
+            self.multigrid.apply(&self.r, &mut self.z);
+        } else {
+            precondition(&mut self.z, &self.r, &self.inv_diag);
+        }
         self.p.copy_from_slice(&self.z);
         let mut rz = dot(&self.r, &self.z);
         let mut rel = dot(&self.r, &self.r).sqrt() / bnorm;
@@ -127,7 +169,13 @@ impl Pcg {
             if pq <= 0.0 {
                 break;
             }
-            let (rz_new, rr) = self.update(x, rz / pq);
+            let (rz_new, rr) = if multigrid {
+                let rr = self.advance(x, rz / pq);
+                self.multigrid.apply(&self.r, &mut self.z);
+                (dot(&self.r, &self.z), rr)
+            } else {
+                self.update(x, rz / pq)
+            };
             let beta = rz_new / rz;
             rz = rz_new;
             self.p
@@ -143,6 +191,27 @@ impl Pcg {
             relative_residual: rel,
             converged: rel <= s.relative_tolerance,
         }
+    }
+
+    /// x += α p, r −= α q; returns r · r, summed as `dot` sums.
+    fn advance(&mut self, x: &mut [f64], alpha: f64) -> f64 {
+        let partial: Vec<f64> = x
+            .par_chunks_mut(CHUNK)
+            .zip(self.r.par_chunks_mut(CHUNK))
+            .zip(self.p.par_chunks(CHUNK))
+            .zip(self.q.par_chunks(CHUNK))
+            .with_min_len(min_chunks(self.q.len()))
+            .map(|(((x, r), p), q)| {
+                let mut rr = 0.0;
+                for k in 0..x.len() {
+                    x[k] += alpha * p[k];
+                    r[k] -= alpha * q[k];
+                    rr += r[k] * r[k];
+                }
+                rr
+            })
+            .collect();
+        partial.iter().sum()
     }
 
     /// One pass of the CG update: x += α p, r −= α q, z = M⁻¹ r; returns r · z and r · r,

@@ -125,6 +125,7 @@ impl Default for PressureSettings {
             solver: SolverSettings {
                 relative_tolerance: 1e-6,
                 max_iterations: 2000,
+                preconditioner: Default::default(),
             },
             clamp_negative: true,
             max_density_error: 0.2,

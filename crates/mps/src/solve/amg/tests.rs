@@ -1,0 +1,136 @@
+//! The multigrid against Jacobi on a lattice PPE.
+
+use super::super::{Csr, Pcg, Preconditioner, SolverSettings};
+
+/// The PPE of an `m` × `m` square of particles on a lattice, with the MPS weight
+/// re/r − 1 (re = 3.1 l0) and p = 0 outside, as at a free surface.
+fn lattice_ppe(m: usize) -> Csr {
+    let re: f64 = 3.1;
+    let reach = re as i64;
+    let mut a = Csr::default();
+    a.assemble(m * m, |row, cols, vals| {
+        let (x, y) = ((row % m) as i64, (row / m) as i64);
+        let mut diag = 0.0;
+        let at = vals.len();
+        cols.push(row as u32);
+        vals.push(0.0);
+        for dy in -reach..=reach {
+            for dx in -reach..=reach {
+                let r = ((dx * dx + dy * dy) as f64).sqrt();
+                if r == 0.0 || r >= re {
+                    continue;
+                }
+                let w = re / r - 1.0;
+                diag += w;
+                let (i, j) = (x + dx, y + dy);
+                if (0..m as i64).contains(&i) && (0..m as i64).contains(&j) {
+                    cols.push((j * m as i64 + i) as u32);
+                    vals.push(-w);
+                }
+            }
+        }
+        vals[at] = diag;
+    });
+    a
+}
+
+fn solve(a: &Csr, preconditioner: Preconditioner) -> (usize, Vec<f64>) {
+    let n = super::super::SpdMatrix::rows(a);
+    let b: Vec<f64> = (0..n).map(|i| 1.0 + (i % 3) as f64).collect();
+    let mut x = vec![0.0; n];
+    let s = SolverSettings {
+        relative_tolerance: 1e-8,
+        max_iterations: 10_000,
+        preconditioner,
+    };
+    let stats = Pcg::default().solve(a, &b, &mut x, s);
+    assert!(stats.converged, "{preconditioner:?}: {stats:?}");
+    (stats.iterations, x)
+}
+
+/// On the lattice PPE the multigrid's iterations hardly grow from 32 to 128 particles
+/// across, where Jacobi's grow about fourfold, and both give the same pressure.
+#[test]
+fn multigrid_iterations_do_not_grow_with_resolution() {
+    let mut counts = Vec::new();
+    for m in [32, 64, 128] {
+        let a = lattice_ppe(m);
+        let (jacobi, xj) = solve(&a, Preconditioner::Jacobi);
+        let (multigrid, xm) = solve(&a, Preconditioner::Multigrid);
+        let peak = xj.iter().cloned().fold(0.0, f64::max);
+        let worst = xj
+            .iter()
+            .zip(&xm)
+            .map(|(p, q)| (p - q).abs())
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-6 * peak, "{m}: {worst} of {peak}");
+        counts.push((jacobi, multigrid));
+    }
+    eprintln!("(Jacobi, multigrid) iterations at 32, 64, 128 across: {counts:?}");
+    assert!(counts[2].0 > 3 * counts[0].0);
+    assert!(counts[2].1 as f64 <= 1.5 * counts[0].1 as f64, "{counts:?}");
+    assert!(counts[2].1 * 4 < counts[2].0, "{counts:?}");
+}
+
+/// A block system (2 × 2 blocks: the lattice PPE on each component, the components coupled
+/// within each node): the multigrid aggregates nodes and still converges in a handful of
+/// iterations, to Jacobi's solution.
+#[test]
+fn multigrid_solves_a_coupled_block_system() {
+    use super::super::BlockCsr;
+    let m = 48;
+    let scalar = lattice_ppe(m);
+    let mut a = BlockCsr::<2>::default();
+    a.assemble(m * m, |k, cols, vals| {
+        let (mut c, mut v) = (Vec::new(), Vec::new());
+        super::super::SpdMatrix::entries(&scalar, k, &mut c, &mut v);
+        for (&j, &w) in c.iter().zip(&v) {
+            cols.push(j);
+            // L ⊗ I + (d/2) (1 1; 1 1) on the diagonal blocks: symmetric positive definite.
+            let s = if j as usize == k { 0.5 * w } else { 0.0 };
+            vals.extend([w + s, s, s, w + s]);
+        }
+    });
+    let n = 2 * m * m;
+    let b: Vec<f64> = (0..n).map(|i| 1.0 + (i % 5) as f64).collect();
+    let run = |preconditioner| {
+        let mut x = vec![0.0; n];
+        let s = SolverSettings {
+            relative_tolerance: 1e-8,
+            max_iterations: 10_000,
+            preconditioner,
+        };
+        let stats = Pcg::default().solve(&a, &b, &mut x, s);
+        assert!(stats.converged, "{stats:?}");
+        (stats.iterations, x)
+    };
+    let (jacobi, xj) = run(Preconditioner::Jacobi);
+    let (multigrid, xm) = run(Preconditioner::Multigrid);
+    let peak = xj.iter().cloned().fold(0.0, f64::max);
+    let worst = xj
+        .iter()
+        .zip(&xm)
+        .map(|(p, q)| (p - q).abs())
+        .fold(0.0, f64::max);
+    eprintln!("block system: Jacobi {jacobi}, multigrid {multigrid} iterations");
+    assert!(worst < 1e-6 * peak, "{worst} of {peak}");
+    assert!(multigrid * 4 < jacobi, "{multigrid} against {jacobi}");
+}
+
+/// The multigrid solve is the same, bit for bit, on one thread and on all of them (200 × 200
+/// particles, above the size where the sweeps go parallel).
+#[test]
+fn multigrid_is_independent_of_thread_count() {
+    let a = lattice_ppe(200);
+    let (_, all) = solve(&a, Preconditioner::Multigrid);
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    let (_, serial) = one.install(|| solve(&a, Preconditioner::Multigrid));
+    assert!(
+        all.iter()
+            .zip(&serial)
+            .all(|(p, q)| p.to_bits() == q.to_bits())
+    );
+}
