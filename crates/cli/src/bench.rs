@@ -3,12 +3,13 @@
 //! Table 2 materials (the rigid ground, 8.5e7 Pa·s), the default jet grouting case and the
 //! compression test, on all cores. Fixed end times keep each run to seconds; `--json`
 //! prints one object a case, with the keys of `summary.json`; `--multigrid` preconditions
-//! the PPE of the case runs by multigrid.
+//! the PPE of the case runs and the compression test's viscosity solve by multigrid.
 
 use jetgrout::cases;
 use jetgrout::model::Case;
 use jetgrout::run::{self as runner, RunOptions};
 use jetgrout::uct;
+use mps::solve::Preconditioner;
 use serde::Serialize;
 use std::time::Instant;
 
@@ -105,6 +106,11 @@ pub fn run(quick: bool, json: bool, multigrid: bool) -> Result<(), String> {
     }
     let settings = uct::UctSettings {
         max_strain: UCT_STRAIN,
+        viscosity_preconditioner: if multigrid {
+            Preconditioner::Multigrid
+        } else {
+            Preconditioner::Jacobi
+        },
         ramp_strain: 0.0,
         ..uct::UctSettings::default()
     };

@@ -127,8 +127,9 @@ enum Command {
         /// One JSON object a case, with the keys of summary.json.
         #[arg(long)]
         json: bool,
-        /// Precondition the PPE by one multigrid V-cycle instead of Jacobi (the case key
-        /// `ppe_preconditioner = "multigrid"`), to compare the two.
+        /// Precondition the case runs' PPE (the case key `ppe_preconditioner = "multigrid"`)
+        /// and the compression test's viscosity solve by one multigrid V-cycle instead of
+        /// Jacobi, to compare the two.
         #[arg(long)]
         multigrid: bool,
     },

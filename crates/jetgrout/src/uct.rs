@@ -22,6 +22,7 @@
 use crate::guideline::SoilParameters;
 use crate::model::Scheme;
 use mps::geometry::{self, Region, Role, Shape};
+use mps::solve::Preconditioner;
 use mps::terms::pressure::PressureGradient;
 use mps::terms::viscosity::ViscousForm;
 use mps::{
@@ -58,6 +59,9 @@ pub struct UctSettings {
     /// The viscous operator (docs/verification-uct.md: the Laplacian form carries only half
     /// the viscous stress of a pure strain).
     pub viscous_form: ViscousForm,
+    /// The preconditioner of the implicit viscosity solve (docs/performance.md: the
+    /// multigrid takes fewer iterations, Jacobi less time).
+    pub viscosity_preconditioner: Preconditioner,
 }
 
 impl Default for UctSettings {
@@ -76,6 +80,7 @@ impl Default for UctSettings {
             density_kg_per_m3: 1600.0,
             invariant: ShearRateInvariant::Tresca,
             viscous_form: ViscousForm::Stress,
+            viscosity_preconditioner: Preconditioner::Jacobi,
         }
     }
 }
@@ -284,7 +289,7 @@ fn build<const D: usize>(
     config.viscosity = mps::simulation::ViscosityScheme::Implicit(mps::solve::SolverSettings {
         relative_tolerance: 1e-8,
         max_iterations: 20_000,
-        preconditioner: mps::solve::Preconditioner::Jacobi,
+        preconditioner: s.viscosity_preconditioner,
     });
     let materials = vec![
         Material::new("soil", s.density_kg_per_m3, *soil),

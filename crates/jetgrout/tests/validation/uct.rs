@@ -301,3 +301,33 @@ fn guideline_within_ten_percent_and_fit_within_one_percent() {
         100.0 * worst
     );
 }
+
+/// Issue 19: the compression test at 5 mm (3D, qu = 60 kPa) on the multigrid viscosity
+/// solve, which keeps the rigid motions: fewer than 15 iterations a step on average
+/// (measured 13.0; Jacobi 27.2), and the stress–strain curve of the Jacobi solve within
+/// 1e-6 of its peak (measured 1.3e-7; both solves to 1e-8).
+#[test]
+fn multigrid_viscosity_keeps_the_curve_in_fewer_than_15_iterations() {
+    let soil = uct::guideline_soil(60e3).unwrap();
+    let jacobi = uct::run(&soil, &UctSettings::default(), |_, _| {}).unwrap();
+    let s = UctSettings {
+        viscosity_preconditioner: mps::solve::Preconditioner::Multigrid,
+        ..UctSettings::default()
+    };
+    let multigrid = uct::run(&soil, &s, |_, _| {}).unwrap();
+    let worst = jacobi
+        .curve
+        .iter()
+        .zip(&multigrid.curve)
+        .map(|(a, b)| (a.stress_pa - b.stress_pa).abs())
+        .fold(0.0, f64::max);
+    println!(
+        "viscosity iterations a step: multigrid {:.1}, Jacobi {:.1}; largest curve difference {:.2e} of the peak",
+        multigrid.mean_viscosity_iterations,
+        jacobi.mean_viscosity_iterations,
+        worst / jacobi.peak_stress_pa
+    );
+    assert_eq!(jacobi.curve.len(), multigrid.curve.len());
+    assert!(multigrid.mean_viscosity_iterations < 15.0);
+    assert!(worst < 1e-6 * jacobi.peak_stress_pa, "{worst} Pa");
+}

@@ -18,6 +18,7 @@ pub use csr::Csr;
 use amg::Multigrid;
 use sparse::Sparse;
 
+use crate::vector::Vect;
 use rayon::prelude::*;
 
 /// A symmetric positive-definite matrix, as the conjugate gradient uses it.
@@ -66,6 +67,37 @@ pub fn dot(a: &[f64], b: &[f64]) -> f64 {
     partial.iter().sum()
 }
 
+/// The rigid motions of `points` as near-nullspace vectors of a D-component field (rows
+/// point by point, component by component; `count` values a row): D translations and the
+/// rotations (1 in 2D, 3 in 3D) about the points' centroid. Returns `count`.
+pub fn rigid_motions<const D: usize>(points: &[Vect<D>], out: &mut Vec<f64>) -> usize {
+    let count = D * (D + 1) / 2;
+    let centre = points.iter().fold(Vect::<D>::zeros(), |s, p| s + p) / points.len().max(1) as f64;
+    out.clear();
+    for p in points {
+        let x = p - centre;
+        for a in 0..D {
+            out.extend((0..D).map(|c| if a == c { 1.0 } else { 0.0 }));
+            // The rotation about each axis (in 2D about the normal): its component a.
+            let rotations: &[(usize, usize)] = if D == 2 {
+                &[(0, 1)]
+            } else {
+                &[(1, 2), (2, 0), (0, 1)]
+            };
+            out.extend(rotations.iter().map(|&(u, v)| {
+                if a == u {
+                    -x[v]
+                } else if a == v {
+                    x[u]
+                } else {
+                    0.0
+                }
+            }));
+        }
+    }
+    count
+}
+
 /// Settings of an iterative solve.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SolverSettings {
@@ -105,9 +137,20 @@ pub struct Pcg {
     q: Vec<f64>,
     inv_diag: Vec<f64>,
     multigrid: Multigrid,
+    /// The near-nullspace a multigrid keeps, `mode_count` values a row ([`Pcg::set_modes`]).
+    modes: Vec<f64>,
+    mode_count: usize,
 }
 
 impl Pcg {
+    /// Gives the multigrid preconditioner `count` near-nullspace vectors of the next solves'
+    /// matrices, `count` values a row, row-major (0: the constants of each component).
+    pub fn set_modes(&mut self, count: usize, fill: impl FnOnce(&mut Vec<f64>)) {
+        self.modes.clear();
+        self.mode_count = count;
+        fill(&mut self.modes);
+    }
+
     /// Solves A x = b for SPD `a`, starting from the given `x` (a warm start).
     pub fn solve(
         &mut self,
@@ -129,7 +172,8 @@ impl Pcg {
         let multigrid = s.preconditioner == Preconditioner::Multigrid;
         if multigrid {
             let matrix = Sparse::build_unique(n, n, |i, c, v| a.entries(i, c, v));
-            self.multigrid.setup(matrix, a.block());
+            self.multigrid
+                .setup(matrix, a.block(), &self.modes, self.mode_count);
         } else {
             a.diagonal(&mut self.inv_diag);
             self.inv_diag
@@ -258,5 +302,30 @@ mod tests {
             .unwrap();
         let serial = one.install(|| dot(&a, &a));
         assert_eq!(serial.to_bits(), dot(&a, &a).to_bits());
+    }
+
+    /// In 3D the six rigid motions move every pair of points without stretching it:
+    /// (u_i − u_j) · (x_i − x_j) = 0, and they are independent.
+    #[test]
+    fn rigid_motions_in_3d_stretch_no_pair() {
+        let points: Vec<Vect<3>> = (0..20)
+            .map(|k| {
+                let t = k as f64;
+                Vect::<3>::new(t.sin(), (1.3 * t).cos(), 0.1 * t)
+            })
+            .collect();
+        let mut modes = Vec::new();
+        assert_eq!(rigid_motions(&points, &mut modes), 6);
+        let u = |i: usize, c: usize| Vect::<3>::from_fn(|a, _| modes[(3 * i + a) * 6 + c]);
+        for c in 0..6 {
+            for i in 0..points.len() {
+                for j in 0..i {
+                    let s = (u(i, c) - u(j, c)).dot(&(points[i] - points[j]));
+                    assert!(s.abs() < 1e-12, "motion {c}, pair ({i}, {j}): {s}");
+                }
+            }
+        }
+        let b = nalgebra::DMatrix::from_fn(3 * points.len(), 6, |r, c| modes[r * 6 + c]);
+        assert_eq!(b.rank(1e-9), 6);
     }
 }

@@ -23,7 +23,7 @@ use crate::neighbours::CHUNK;
 use crate::operators::for_each_within;
 use crate::particles::{Kind, Particles};
 use crate::rheology::ShearRateInvariant;
-use crate::solve::{BlockCsr, Csr, Pcg, SolveStats, SolverSettings};
+use crate::solve::{BlockCsr, Csr, Pcg, Preconditioner, SolveStats, SolverSettings, rigid_motions};
 use crate::vector::Vect;
 use nalgebra::SMatrix;
 use rayon::prelude::*;
@@ -544,6 +544,13 @@ impl<const D: usize> ImplicitViscosity<D> {
             let guess = initial_guess(pp, i as usize, warm);
             (0..D).map(move |a| guess[a])
         }));
+        if solver.preconditioner == Preconditioner::Multigrid {
+            // The pair terms resist no rigid motion: the multigrid must keep all of them.
+            let points: Vec<Vect<D>> = unknowns.iter().map(|&i| pp.position[i as usize]).collect();
+            pcg.set_modes(D * (D + 1) / 2, |m| {
+                rigid_motions(&points, m);
+            });
+        }
         let stats = pcg.solve(blocks, rhs, solution, *solver);
         for (row, &i) in unknowns.iter().enumerate() {
             for a in 0..D {

@@ -61,10 +61,13 @@ pub(super) struct Multigrid {
 
 impl Multigrid {
     /// Builds the hierarchy of `a`, whose unknowns come in nodes of `block` (a node's
-    /// components are consecutive).
-    pub(super) fn setup(&mut self, a: Sparse, block: usize) {
+    /// components are consecutive). `modes`, with `k` values a row, are the near-nullspace
+    /// the prolongators keep (the rigid motions of a viscous operator); empty: the constant
+    /// of each component.
+    pub(super) fn setup(&mut self, a: Sparse, block: usize, modes: &[f64], k: usize) {
         self.levels.clear();
-        let mut a = a;
+        let (mut a, mut block) = (a, block);
+        let mut modes = (k > 0 && modes.len() == a.rows() * k).then(|| modes.to_vec());
         let mut nodes = a.rows() / block;
         loop {
             let last = a.rows() <= COARSEST || self.levels.len() + 1 == MAX_LEVELS;
@@ -77,13 +80,22 @@ impl Multigrid {
                 let (aggregate, count) = setup::aggregate(&strength);
                 if (count as f64) <= MIN_REDUCTION * nodes as f64 {
                     let strong = setup::strong_entries(&a, block, &strength);
-                    level.p = setup::prolongator(&a, &strong, &aggregate, count, block);
+                    let (tentative, coarse_block) = match modes.take() {
+                        None => (setup::tentative(&aggregate, count, block), block),
+                        Some(m) => {
+                            let (t, coarse) =
+                                setup::tentative_of_modes(&aggregate, count, block, &m, k);
+                            modes = Some(coarse);
+                            (t, k)
+                        }
+                    };
+                    level.p = setup::prolongator(&a, &strong, &tentative, block);
                     level.r = level.p.transpose();
                     let coarse = level.r.product(&a.product(&level.p));
                     level.a = a;
                     self.levels.push(level);
                     a = coarse;
-                    nodes = count;
+                    (nodes, block) = (count, coarse_block);
                     continue;
                 }
             }

@@ -149,22 +149,71 @@ pub(super) fn strong_entries(a: &Sparse, block: usize, strength: &Sparse) -> Vec
     parts.concat()
 }
 
-/// P = (I − ω D_F⁻¹ A_F) P_tent (Vaněk et al.), with:
-/// - P_tent the constant on each aggregate, normalised, one column a component;
-/// - A_F the filtered matrix: the couplings `strong` marks, the others added to the diagonal
-///   of their component, so that each row keeps its sum on the constant of each component;
-/// - ω = 4 / (3 ρ), ρ ≥ ρ(D_F⁻¹ A_F) by Gershgorin.
-pub(super) fn prolongator(
-    a: &Sparse,
-    strong: &[bool],
+/// The tentative prolongator of the constants: on each aggregate the constant, normalised,
+/// one column a component.
+pub(super) fn tentative(aggregate: &[u32], count: usize, block: usize) -> Sparse {
+    let mut size = vec![0usize; count];
+    aggregate.iter().for_each(|&g| size[g as usize] += 1);
+    Sparse::build_unique(aggregate.len() * block, count * block, |i, cols, vals| {
+        let g = aggregate[i / block] as usize;
+        cols.push((g * block + i % block) as u32);
+        vals.push(1.0 / (size[g] as f64).sqrt());
+    })
+}
+
+/// The tentative prolongator of `k` modes (`modes`: k values a row, row-major), and the
+/// coarse level's modes (Vaněk et al.): on each aggregate, the QR factors of the modes'
+/// rows there give the prolongator's block, Q, and the coarse node's modes, R. An aggregate
+/// with fewer unknowns than modes leaves the missing columns zero.
+pub(super) fn tentative_of_modes(
     aggregate: &[u32],
     count: usize,
     block: usize,
-) -> Sparse {
-    let mut size = vec![0usize; count];
-    aggregate.iter().for_each(|&g| size[g as usize] += 1);
-    let column = |k: usize| (aggregate[k / block] as usize * block + k % block) as u32;
-    let weight = |k: usize| 1.0 / (size[aggregate[k / block] as usize] as f64).sqrt();
+    modes: &[f64],
+    k: usize,
+) -> (Sparse, Vec<f64>) {
+    let mut members = vec![Vec::new(); count];
+    let mut place = vec![0usize; aggregate.len()];
+    for (node, &g) in aggregate.iter().enumerate() {
+        place[node] = members[g as usize].len();
+        members[g as usize].push(node);
+    }
+    let factors: Vec<(DMatrix<f64>, DMatrix<f64>)> = members
+        .par_iter()
+        .map(|nodes| {
+            let rows = nodes.len() * block;
+            let m = DMatrix::from_fn(rows, k, |r, c| {
+                modes[(nodes[r / block] * block + r % block) * k + c]
+            });
+            let qr = m.qr();
+            let (mut q, mut r) = (DMatrix::zeros(rows, k), DMatrix::zeros(k, k));
+            let (qf, rf) = (qr.q(), qr.r());
+            q.view_mut((0, 0), (rows, qf.ncols())).copy_from(&qf);
+            r.view_mut((0, 0), (rf.nrows(), k)).copy_from(&rf);
+            (q, r)
+        })
+        .collect();
+    let p = Sparse::build_unique(aggregate.len() * block, count * k, |i, cols, vals| {
+        let (node, c) = (i / block, i % block);
+        let g = aggregate[node] as usize;
+        let q = &factors[g].0;
+        for m in 0..k {
+            cols.push((g * k + m) as u32);
+            vals.push(q[(place[node] * block + c, m)]);
+        }
+    });
+    let coarse = factors
+        .iter()
+        .flat_map(|(_, r)| (0..k).flat_map(move |a| (0..k).map(move |m| r[(a, m)])))
+        .collect();
+    (p, coarse)
+}
+
+/// P = (I − ω D_F⁻¹ A_F) P_tent (Vaněk et al.), with:
+/// - A_F the filtered matrix: the couplings `strong` marks, the others added to the diagonal
+///   of their component, so that each row keeps its sum on the constant of each component;
+/// - ω = 4 / (3 ρ), ρ ≥ ρ(D_F⁻¹ A_F) by Gershgorin.
+pub(super) fn prolongator(a: &Sparse, strong: &[bool], tentative: &Sparse, block: usize) -> Sparse {
     // Where the filtered matrix puts the entry of row i in column j (`strong`: its flag).
     let target = |i: usize, j: u32, strong: bool| {
         if strong {
@@ -193,13 +242,16 @@ pub(super) fn prolongator(
         .collect();
     let rho = rows.iter().map(|r| r.1).fold(1.0, f64::max);
     let omega = 4.0 / (3.0 * rho);
-    Sparse::build(a.rows(), count * block, |i, sum| {
-        sum.add(column(i), weight(i));
+    Sparse::build(a.rows(), tentative.cols, |i, sum| {
+        let (c, v) = tentative.row(i);
+        c.iter().zip(v).for_each(|(&j, &w)| sum.add(j, w));
         let scale = -omega / rows[i].0;
         let (at, c, v) = a.row_at(i);
         for ((&j, &w), &s) in c.iter().zip(v).zip(&strong[at..at + c.len()]) {
-            let k = target(i, j, s);
-            sum.add(column(k), scale * w * weight(k));
+            let (tc, tv) = tentative.row(target(i, j, s));
+            tc.iter()
+                .zip(tv)
+                .for_each(|(&m, &t)| sum.add(m, scale * w * t));
         }
     })
 }

@@ -134,3 +134,102 @@ fn multigrid_is_independent_of_thread_count() {
             .all(|(p, q)| p.to_bits() == q.to_bits())
     );
 }
+
+/// The stress form's matrix on an `m` × `m` lattice: central pair terms w r rᵀ/r² (re =
+/// 3.1 l0) and a mass `mass` times smaller than a row's pair terms, as in the rigid ground.
+fn lattice_stress(m: usize, mass: f64) -> super::super::BlockCsr<2> {
+    let re: f64 = 3.1;
+    let reach = re as i64;
+    let mut a = super::super::BlockCsr::<2>::default();
+    a.assemble(m * m, |row, cols, vals| {
+        let (x, y) = ((row % m) as i64, (row / m) as i64);
+        let own = vals.len();
+        cols.push(row as u32);
+        vals.extend([mass, 0.0, 0.0, mass]);
+        for dy in -reach..=reach {
+            for dx in -reach..=reach {
+                let r2 = (dx * dx + dy * dy) as f64;
+                let (i, j) = (x + dx, y + dy);
+                let inside = (0..m as i64).contains(&i) && (0..m as i64).contains(&j);
+                if r2 == 0.0 || r2.sqrt() >= re || !inside {
+                    continue;
+                }
+                let w = (re / r2.sqrt() - 1.0) / r2;
+                cols.push((j * m as i64 + i) as u32);
+                let r = [dx as f64, dy as f64];
+                for p in 0..2 {
+                    for q in 0..2 {
+                        vals[own + 2 * p + q] += w * r[p] * r[q];
+                        vals.push(-w * r[p] * r[q]);
+                    }
+                }
+            }
+        }
+    });
+    a
+}
+
+/// On the stress form with a tiny mass term the rigid motions are nearly free: a multigrid
+/// that keeps only the translations is weak there, and one that keeps the rotations too
+/// ([`super::super::rigid_motions`]) converges in a few iterations, to the same solution.
+#[test]
+fn multigrid_keeps_the_rigid_motions_of_the_stress_form() {
+    let m = 48;
+    let a = lattice_stress(m, 1e-4);
+    let n = 2 * m * m;
+    let b: Vec<f64> = (0..n).map(|i| ((i * 7) % 11) as f64 - 5.0).collect();
+    let points: Vec<crate::Vect<2>> = (0..m * m)
+        .map(|k| crate::Vect::<2>::new((k % m) as f64, (k / m) as f64))
+        .collect();
+    let run = |preconditioner, rotations: bool| {
+        let mut pcg = Pcg::default();
+        if rotations {
+            pcg.set_modes(3, |v| {
+                super::super::rigid_motions(&points, v);
+            });
+        }
+        let mut x = vec![0.0; n];
+        let s = SolverSettings {
+            relative_tolerance: 1e-8,
+            max_iterations: 20_000,
+            preconditioner,
+        };
+        let stats = pcg.solve(&a, &b, &mut x, s);
+        assert!(stats.converged, "{stats:?}");
+        (stats.iterations, x)
+    };
+    let (jacobi, xj) = run(Preconditioner::Jacobi, false);
+    let (translations, _) = run(Preconditioner::Multigrid, false);
+    let (rigid, xr) = run(Preconditioner::Multigrid, true);
+    eprintln!("stress form: Jacobi {jacobi}, translations {translations}, rigid motions {rigid}");
+    let peak = xj.iter().map(|v| v.abs()).fold(0.0, f64::max);
+    let worst = xj
+        .iter()
+        .zip(&xr)
+        .map(|(p, q)| (p - q).abs())
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-5 * peak, "{worst} of {peak}");
+    assert!(rigid * 2 < translations, "{rigid} against {translations}");
+}
+
+/// The rigid motions are the null space of the stress form's pair terms: the product of the
+/// matrix without mass and each motion vanishes to round-off.
+#[test]
+fn rigid_motions_are_the_null_space_of_the_pair_terms() {
+    let m = 12;
+    let a = lattice_stress(m, 0.0);
+    let points: Vec<crate::Vect<2>> = (0..m * m)
+        .map(|k| crate::Vect::<2>::new((k % m) as f64, (k / m) as f64))
+        .collect();
+    let mut modes = Vec::new();
+    let count = super::super::rigid_motions(&points, &mut modes);
+    assert_eq!(count, 3);
+    let n = 2 * m * m;
+    let mut y = vec![0.0; n];
+    for c in 0..count {
+        let x: Vec<f64> = (0..n).map(|i| modes[i * count + c]).collect();
+        super::super::SpdMatrix::mul(&a, &x, &mut y);
+        let worst = y.iter().map(|v| v.abs()).fold(0.0, f64::max);
+        assert!(worst < 1e-12, "motion {c}: {worst}");
+    }
+}
