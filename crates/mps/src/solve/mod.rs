@@ -69,21 +69,21 @@ pub fn dot(a: &[f64], b: &[f64]) -> f64 {
 
 /// The rigid motions of `points` as near-nullspace vectors of a D-component field (rows
 /// point by point, component by component; `count` values a row): D translations and the
-/// rotations (1 in 2D, 3 in 3D) about the points' centroid. Returns `count`.
+/// rotations (1 in 2D, 3 in 3D) about the points' centroid. Returns `count`, D(D + 1)/2.
 pub fn rigid_motions<const D: usize>(points: &[Vect<D>], out: &mut Vec<f64>) -> usize {
-    let count = D * (D + 1) / 2;
+    // Each rotation as the pair (u, v) of the axes of its plane: u gets −x_v, v gets x_u.
+    let rotations: &[(usize, usize)] = match D {
+        2 => &[(0, 1)],
+        3 => &[(1, 2), (2, 0), (0, 1)],
+        _ => &[],
+    };
+    let count = D + rotations.len();
     let centre = points.iter().fold(Vect::<D>::zeros(), |s, p| s + p) / points.len().max(1) as f64;
     out.clear();
     for p in points {
         let x = p - centre;
         for a in 0..D {
             out.extend((0..D).map(|c| if a == c { 1.0 } else { 0.0 }));
-            // The rotation about each axis (in 2D about the normal): its component a.
-            let rotations: &[(usize, usize)] = if D == 2 {
-                &[(0, 1)]
-            } else {
-                &[(1, 2), (2, 0), (0, 1)]
-            };
             out.extend(rotations.iter().map(|&(u, v)| {
                 if a == u {
                     -x[v]
@@ -143,12 +143,12 @@ pub struct Pcg {
 }
 
 impl Pcg {
-    /// Gives the multigrid preconditioner `count` near-nullspace vectors of the next solves'
-    /// matrices, `count` values a row, row-major (0: the constants of each component).
-    pub fn set_modes(&mut self, count: usize, fill: impl FnOnce(&mut Vec<f64>)) {
+    /// Gives the multigrid preconditioner near-nullspace vectors of the next solves'
+    /// matrices: `fill` writes them, row-major, and returns how many a row there are (0: the
+    /// constants of each component), as [`rigid_motions`] does.
+    pub fn set_modes(&mut self, fill: impl FnOnce(&mut Vec<f64>) -> usize) {
         self.modes.clear();
-        self.mode_count = count;
-        fill(&mut self.modes);
+        self.mode_count = fill(&mut self.modes);
     }
 
     /// Solves A x = b for SPD `a`, starting from the given `x` (a warm start).

@@ -547,9 +547,7 @@ impl<const D: usize> ImplicitViscosity<D> {
         if solver.preconditioner == Preconditioner::Multigrid {
             // The pair terms resist no rigid motion: the multigrid must keep all of them.
             let points: Vec<Vect<D>> = unknowns.iter().map(|&i| pp.position[i as usize]).collect();
-            pcg.set_modes(D * (D + 1) / 2, |m| {
-                rigid_motions(&points, m);
-            });
+            pcg.set_modes(|m| rigid_motions(&points, m));
         }
         let stats = pcg.solve(blocks, rhs, solution, *solver);
         for (row, &i) in unknowns.iter().enumerate() {

@@ -3,7 +3,9 @@
 //!
 //! - Aggregates: the strong neighbourhoods of the matrix graph, in Vaněk's three passes, over
 //!   nodes of `block` unknowns (1 for a scalar field, D for the stress form's velocities).
-//! - Tentative prolongator: the constant on each aggregate, one column a component.
+//! - Tentative prolongator: the constant on each aggregate, one column a component; or, given
+//!   near-nullspace vectors (the rigid motions of the stress form), their QR factors on each
+//!   aggregate, which also give the coarse level's vectors.
 //! - Prolongator: the tentative one smoothed by one damped Jacobi step, ω = 4 / (3 ρ(D⁻¹A)).
 //! - Coarse operators: Galerkin, Pᵀ A P.
 //! - Smoother: damped Jacobi, the same sweeps before and after the coarse correction, so the
@@ -24,6 +26,9 @@ mod tests;
 
 /// A level with at most this many unknowns is solved directly.
 const COARSEST: usize = 200;
+/// The largest coarsest level factored densely, where coarsening stalls above [`COARSEST`];
+/// a larger one is smoothed.
+const DIRECT_AT_MOST: usize = 2000;
 /// Coarsening stops when a level keeps more than this fraction of its unknowns.
 const MIN_REDUCTION: f64 = 0.8;
 /// Levels at most, counting the finest.
@@ -54,8 +59,8 @@ struct Level {
 #[derive(Clone, Debug, Default)]
 pub(super) struct Multigrid {
     levels: Vec<Level>,
-    /// The coarsest operator's factor; `None` where it is not positive definite, and the
-    /// coarsest level is smoothed instead.
+    /// The coarsest operator's factor; `None` where it is too large or not positive definite,
+    /// and the coarsest level is smoothed instead.
     direct: Option<Cholesky<f64, Dyn>>,
 }
 
@@ -100,7 +105,9 @@ impl Multigrid {
                 }
             }
             level.a = a;
-            self.direct = setup::dense(&level.a).cholesky();
+            self.direct = (level.a.rows() <= DIRECT_AT_MOST)
+                .then(|| setup::dense(&level.a).cholesky())
+                .flatten();
             self.levels.push(level);
             break;
         }

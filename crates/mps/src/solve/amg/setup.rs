@@ -256,7 +256,9 @@ pub(super) fn prolongator(a: &Sparse, strong: &[bool], tentative: &Sparse, block
     })
 }
 
-/// The dense form of a small matrix, for the coarsest level's direct solve.
+/// The dense form of a small matrix, for the coarsest level's direct solve; a row with no
+/// diagonal (the missing columns of an aggregate with fewer unknowns than modes, whose
+/// right-hand side is zero) gets 1 there.
 pub(super) fn dense(a: &Sparse) -> DMatrix<f64> {
     let n = a.rows();
     let mut m = DMatrix::zeros(n, n);
@@ -264,6 +266,11 @@ pub(super) fn dense(a: &Sparse) -> DMatrix<f64> {
         let (c, v) = a.row(i);
         for (&j, &w) in c.iter().zip(v) {
             m[(i, j as usize)] += w;
+        }
+    }
+    for i in 0..n {
+        if m[(i, i)] == 0.0 {
+            m[(i, i)] = 1.0;
         }
     }
     m

@@ -184,9 +184,7 @@ fn multigrid_keeps_the_rigid_motions_of_the_stress_form() {
     let run = |preconditioner, rotations: bool| {
         let mut pcg = Pcg::default();
         if rotations {
-            pcg.set_modes(3, |v| {
-                super::super::rigid_motions(&points, v);
-            });
+            pcg.set_modes(|v| super::super::rigid_motions(&points, v));
         }
         let mut x = vec![0.0; n];
         let s = SolverSettings {
