@@ -267,8 +267,20 @@ impl<const D: usize> Simulation<D> {
         self.step(dt)
     }
 
-    /// Advances one step, of at most `max_dt_s`: the phases below, in order.
+    /// Advances one step, of at most `max_dt_s` ([`Simulation::phases`]). Called from
+    /// outside the thread pool, the step runs on one of its workers, so that each of its
+    /// parallel loops starts inside the pool instead of waking it and waiting: two context
+    /// switches a step instead of two a loop (docs/performance.md).
     pub fn step(&mut self, max_dt_s: f64) -> Result<StepReport, StepError> {
+        if rayon::current_thread_index().is_some() {
+            self.phases(max_dt_s)
+        } else {
+            rayon::scope(|_| self.phases(max_dt_s))
+        }
+    }
+
+    /// One step: the phases below, in order.
+    fn phases(&mut self, max_dt_s: f64) -> Result<StepReport, StepError> {
         // Time step: the Courant and term limits, capped; one too short means a blow-up.
         let dt = self.next_time_step().min(max_dt_s);
         guard::check_time_step(dt, self.config.min_time_step_s, self.steps, self.time_s)?;
