@@ -1,6 +1,7 @@
 //! The multigrid against Jacobi on a lattice PPE.
 
-use super::super::{Csr, Pcg, Preconditioner, SolverSettings};
+use super::super::{BlockCsr, Csr, Pcg, Preconditioner, SolverSettings, SpdMatrix, rigid_motions};
+use crate::Vect;
 
 /// The PPE of an `m` × `m` square of particles on a lattice, with the MPS weight
 /// re/r − 1 (re = 3.1 l0) and p = 0 outside, as at a free surface.
@@ -34,18 +35,43 @@ fn lattice_ppe(m: usize) -> Csr {
     a
 }
 
-fn solve(a: &Csr, preconditioner: Preconditioner) -> (usize, Vec<f64>) {
-    let n = super::super::SpdMatrix::rows(a);
-    let b: Vec<f64> = (0..n).map(|i| 1.0 + (i % 3) as f64).collect();
-    let mut x = vec![0.0; n];
+/// Solves A x = b from x = 0 to 1e-8 with `pcg`; (iterations, x).
+fn solve_with(
+    pcg: &mut Pcg,
+    a: &impl SpdMatrix,
+    b: &[f64],
+    preconditioner: Preconditioner,
+) -> (usize, Vec<f64>) {
+    let mut x = vec![0.0; b.len()];
     let s = SolverSettings {
         relative_tolerance: 1e-8,
         max_iterations: 10_000,
         preconditioner,
     };
-    let stats = Pcg::default().solve(a, &b, &mut x, s);
+    let stats = pcg.solve(a, b, &mut x, s);
     assert!(stats.converged, "{preconditioner:?}: {stats:?}");
     (stats.iterations, x)
+}
+
+/// [`solve_with`] a fresh solver, for the right-hand side 1, 2, 3, 1, 2, 3, …
+fn solve(a: &impl SpdMatrix, preconditioner: Preconditioner) -> (usize, Vec<f64>) {
+    let b: Vec<f64> = (0..a.rows()).map(|i| 1.0 + (i % 3) as f64).collect();
+    solve_with(&mut Pcg::default(), a, &b, preconditioner)
+}
+
+/// The largest difference of two vectors, entry by entry.
+fn largest_difference(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(p, q)| (p - q).abs())
+        .fold(0.0, f64::max)
+}
+
+/// The points of an `m` × `m` lattice of unit spacing, row by row.
+fn lattice_points(m: usize) -> Vec<Vect<2>> {
+    (0..m * m)
+        .map(|k| Vect::<2>::new((k % m) as f64, (k / m) as f64))
+        .collect()
 }
 
 /// On the lattice PPE the multigrid's iterations hardly grow from 32 to 128 particles
@@ -58,11 +84,7 @@ fn multigrid_iterations_do_not_grow_with_resolution() {
         let (jacobi, xj) = solve(&a, Preconditioner::Jacobi);
         let (multigrid, xm) = solve(&a, Preconditioner::Multigrid);
         let peak = xj.iter().cloned().fold(0.0, f64::max);
-        let worst = xj
-            .iter()
-            .zip(&xm)
-            .map(|(p, q)| (p - q).abs())
-            .fold(0.0, f64::max);
+        let worst = largest_difference(&xj, &xm);
         assert!(worst < 1e-6 * peak, "{m}: {worst} of {peak}");
         counts.push((jacobi, multigrid));
     }
@@ -77,13 +99,12 @@ fn multigrid_iterations_do_not_grow_with_resolution() {
 /// iterations, to Jacobi's solution.
 #[test]
 fn multigrid_solves_a_coupled_block_system() {
-    use super::super::BlockCsr;
     let m = 48;
     let scalar = lattice_ppe(m);
     let mut a = BlockCsr::<2>::default();
     a.assemble(m * m, |k, cols, vals| {
         let (mut c, mut v) = (Vec::new(), Vec::new());
-        super::super::SpdMatrix::entries(&scalar, k, &mut c, &mut v);
+        scalar.entries(k, &mut c, &mut v);
         for (&j, &w) in c.iter().zip(&v) {
             cols.push(j);
             // L ⊗ I + (d/2) (1 1; 1 1) on the diagonal blocks: symmetric positive definite.
@@ -93,25 +114,11 @@ fn multigrid_solves_a_coupled_block_system() {
     });
     let n = 2 * m * m;
     let b: Vec<f64> = (0..n).map(|i| 1.0 + (i % 5) as f64).collect();
-    let run = |preconditioner| {
-        let mut x = vec![0.0; n];
-        let s = SolverSettings {
-            relative_tolerance: 1e-8,
-            max_iterations: 10_000,
-            preconditioner,
-        };
-        let stats = Pcg::default().solve(&a, &b, &mut x, s);
-        assert!(stats.converged, "{stats:?}");
-        (stats.iterations, x)
-    };
+    let run = |preconditioner| solve_with(&mut Pcg::default(), &a, &b, preconditioner);
     let (jacobi, xj) = run(Preconditioner::Jacobi);
     let (multigrid, xm) = run(Preconditioner::Multigrid);
     let peak = xj.iter().cloned().fold(0.0, f64::max);
-    let worst = xj
-        .iter()
-        .zip(&xm)
-        .map(|(p, q)| (p - q).abs())
-        .fold(0.0, f64::max);
+    let worst = largest_difference(&xj, &xm);
     eprintln!("block system: Jacobi {jacobi}, multigrid {multigrid} iterations");
     assert!(worst < 1e-6 * peak, "{worst} of {peak}");
     assert!(multigrid * 4 < jacobi, "{multigrid} against {jacobi}");
@@ -137,10 +144,10 @@ fn multigrid_is_independent_of_thread_count() {
 
 /// The stress form's matrix on an `m` × `m` lattice: central pair terms w r rᵀ/r² (re =
 /// 3.1 l0) and a mass `mass` times smaller than a row's pair terms, as in the rigid ground.
-fn lattice_stress(m: usize, mass: f64) -> super::super::BlockCsr<2> {
+fn lattice_stress(m: usize, mass: f64) -> BlockCsr<2> {
     let re: f64 = 3.1;
     let reach = re as i64;
-    let mut a = super::super::BlockCsr::<2>::default();
+    let mut a = BlockCsr::<2>::default();
     a.assemble(m * m, |row, cols, vals| {
         let (x, y) = ((row % m) as i64, (row / m) as i64);
         let own = vals.len();
@@ -171,41 +178,27 @@ fn lattice_stress(m: usize, mass: f64) -> super::super::BlockCsr<2> {
 
 /// On the stress form with a tiny mass term the rigid motions are nearly free: a multigrid
 /// that keeps only the translations is weak there, and one that keeps the rotations too
-/// ([`super::super::rigid_motions`]) converges in a few iterations, to the same solution.
+/// ([`rigid_motions`]) converges in a few iterations, to the same solution.
 #[test]
 fn multigrid_keeps_the_rigid_motions_of_the_stress_form() {
     let m = 48;
     let a = lattice_stress(m, 1e-4);
     let n = 2 * m * m;
     let b: Vec<f64> = (0..n).map(|i| ((i * 7) % 11) as f64 - 5.0).collect();
-    let points: Vec<crate::Vect<2>> = (0..m * m)
-        .map(|k| crate::Vect::<2>::new((k % m) as f64, (k / m) as f64))
-        .collect();
+    let points = lattice_points(m);
     let run = |preconditioner, rotations: bool| {
         let mut pcg = Pcg::default();
         if rotations {
-            pcg.set_modes(|v| super::super::rigid_motions(&points, v));
+            pcg.set_modes(|v| rigid_motions(&points, v));
         }
-        let mut x = vec![0.0; n];
-        let s = SolverSettings {
-            relative_tolerance: 1e-8,
-            max_iterations: 20_000,
-            preconditioner,
-        };
-        let stats = pcg.solve(&a, &b, &mut x, s);
-        assert!(stats.converged, "{stats:?}");
-        (stats.iterations, x)
+        solve_with(&mut pcg, &a, &b, preconditioner)
     };
     let (jacobi, xj) = run(Preconditioner::Jacobi, false);
     let (translations, _) = run(Preconditioner::Multigrid, false);
     let (rigid, xr) = run(Preconditioner::Multigrid, true);
     eprintln!("stress form: Jacobi {jacobi}, translations {translations}, rigid motions {rigid}");
     let peak = xj.iter().map(|v| v.abs()).fold(0.0, f64::max);
-    let worst = xj
-        .iter()
-        .zip(&xr)
-        .map(|(p, q)| (p - q).abs())
-        .fold(0.0, f64::max);
+    let worst = largest_difference(&xj, &xr);
     assert!(worst < 1e-5 * peak, "{worst} of {peak}");
     assert!(rigid * 2 < translations, "{rigid} against {translations}");
 }
@@ -216,17 +209,15 @@ fn multigrid_keeps_the_rigid_motions_of_the_stress_form() {
 fn rigid_motions_are_the_null_space_of_the_pair_terms() {
     let m = 12;
     let a = lattice_stress(m, 0.0);
-    let points: Vec<crate::Vect<2>> = (0..m * m)
-        .map(|k| crate::Vect::<2>::new((k % m) as f64, (k / m) as f64))
-        .collect();
+    let points = lattice_points(m);
     let mut modes = Vec::new();
-    let count = super::super::rigid_motions(&points, &mut modes);
+    let count = rigid_motions(&points, &mut modes);
     assert_eq!(count, 3);
     let n = 2 * m * m;
     let mut y = vec![0.0; n];
     for c in 0..count {
         let x: Vec<f64> = (0..n).map(|i| modes[i * count + c]).collect();
-        super::super::SpdMatrix::mul(&a, &x, &mut y);
+        a.mul(&x, &mut y);
         let worst = y.iter().map(|v| v.abs()).fold(0.0, f64::max);
         assert!(worst < 1e-12, "motion {c}: {worst}");
     }
