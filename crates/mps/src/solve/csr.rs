@@ -26,12 +26,15 @@ impl Chunk {
         self.val.clear();
     }
 
-    fn entries(&self, k: usize) -> impl Iterator<Item = (usize, f64)> + '_ {
+    /// The columns and values of the chunk's row `k`.
+    pub(super) fn row(&self, k: usize) -> (&[u32], &[f64]) {
         let (a, e) = (self.row_start[k] as usize, self.row_start[k + 1] as usize);
-        self.col[a..e]
-            .iter()
-            .zip(&self.val[a..e])
-            .map(|(c, v)| (*c as usize, *v))
+        (&self.col[a..e], &self.val[a..e])
+    }
+
+    fn entries(&self, k: usize) -> impl Iterator<Item = (usize, f64)> + '_ {
+        let (c, v) = self.row(k);
+        c.iter().zip(v).map(|(c, v)| (*c as usize, *v))
     }
 }
 
@@ -90,11 +93,9 @@ impl SpdMatrix for Csr {
     }
 
     fn entries(&self, i: usize, cols: &mut Vec<u32>, vals: &mut Vec<f64>) {
-        let c = &self.chunks[i / BLOCK];
-        let k = i % BLOCK;
-        let (a, e) = (c.row_start[k] as usize, c.row_start[k + 1] as usize);
-        cols.extend_from_slice(&c.col[a..e]);
-        vals.extend_from_slice(&c.val[a..e]);
+        let (c, v) = self.chunks[i / BLOCK].row(i % BLOCK);
+        cols.extend_from_slice(c);
+        vals.extend_from_slice(v);
     }
 
     /// The diagonal entries (zero where a row stores none).

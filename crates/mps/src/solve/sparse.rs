@@ -1,32 +1,25 @@
 //! A plain compressed-sparse-row matrix for the multigrid hierarchy ([`super::amg`]): rows
 //! built in parallel, its product, its transpose and the sparse product of two of them.
 //!
-//! Rows are stored in parts of `ROWS_PER_PART`, each built by one work item and kept as it
-//! was built (no copy into one array). Every row is computed on its own, its columns in the
+//! Rows are stored in parts of `ROWS_PER_PART`, each a [`Chunk`] of the engine's CSR, built
+//! by one work item and kept as it was built (no copy into one array). Every row is computed on its own, its columns in the
 //! order they first appear and its sums in a fixed order, so each result is the same on any
 //! thread count.
 
+use super::csr::Chunk;
 use super::min_len;
 use rayon::prelude::*;
 
 /// Rows per part: the work item of the builds and the products.
 const ROWS_PER_PART: usize = 256;
 
-/// The rows `b · ROWS_PER_PART ..` of a [`Sparse`] matrix.
-#[derive(Clone, Debug, Default)]
-struct Part {
-    /// `start[k]..start[k + 1]` indexes `col` and `val` for the part's row `k`.
-    start: Vec<u32>,
-    col: Vec<u32>,
-    val: Vec<f64>,
-    /// The number of entries in the parts before this one.
-    base: usize,
-}
-
 /// A sparse matrix of `rows` × `cols` in compressed-sparse-row form.
 #[derive(Clone, Debug, Default)]
 pub(super) struct Sparse {
-    parts: Vec<Part>,
+    /// Rows `b · ROWS_PER_PART ..` in part `b`.
+    parts: Vec<Chunk>,
+    /// The number of entries in the parts before each part.
+    base: Vec<usize>,
     rows: usize,
     pub(super) cols: usize,
 }
@@ -79,7 +72,9 @@ impl Sparse {
     }
 
     pub(super) fn nnz(&self) -> usize {
-        self.parts.last().map_or(0, |p| p.base + p.val.len())
+        self.parts
+            .last()
+            .map_or(0, |p| self.base[self.parts.len() - 1] + p.val.len())
     }
 
     pub(super) fn row(&self, i: usize) -> (&[u32], &[f64]) {
@@ -89,10 +84,10 @@ impl Sparse {
 
     /// Row `i` with the number of entries stored before it.
     pub(super) fn row_at(&self, i: usize) -> (usize, &[u32], &[f64]) {
-        let p = &self.parts[i / ROWS_PER_PART];
-        let k = i % ROWS_PER_PART;
-        let (a, e) = (p.start[k] as usize, p.start[k + 1] as usize);
-        (p.base + a, &p.col[a..e], &p.val[a..e])
+        let (b, k) = (i / ROWS_PER_PART, i % ROWS_PER_PART);
+        let p = &self.parts[b];
+        let (c, v) = p.row(k);
+        (self.base[b] + p.row_start[k] as usize, c, v)
     }
 
     /// Builds `rows` rows in parallel: `row(i, sum)` adds row i's entries to `sum`, in any
@@ -129,31 +124,37 @@ impl Sparse {
         F: Fn(&mut S, usize, &mut Vec<u32>, &mut Vec<f64>) + Sync,
     {
         // A row costs a microsecond or more here, so even small builds share out their parts.
-        let mut parts: Vec<Part> = (0..rows.div_ceil(ROWS_PER_PART))
+        let parts: Vec<Chunk> = (0..rows.div_ceil(ROWS_PER_PART))
             .into_par_iter()
             .map_init(init, |scratch, b| {
-                let mut part = Part {
-                    start: vec![0],
-                    ..Part::default()
-                };
+                let mut part = Chunk::default();
+                part.clear();
                 for i in b * ROWS_PER_PART..((b + 1) * ROWS_PER_PART).min(rows) {
                     row(scratch, i, &mut part.col, &mut part.val);
-                    part.start.push(part.col.len() as u32);
+                    part.row_start.push(part.col.len() as u32);
                 }
                 part
             })
             .collect();
-        let mut base = 0;
-        for p in &mut parts {
-            p.base = base;
-            base += p.val.len();
+        let base = parts
+            .iter()
+            .scan(0, |before, p| {
+                let at = *before;
+                *before += p.val.len();
+                Some(at)
+            })
+            .collect();
+        Sparse {
+            parts,
+            base,
+            rows,
+            cols,
         }
-        Sparse { parts, rows, cols }
     }
 
-    /// Calls `f(i, b_i − (A x)_i)`… for each row, row-parallel: `out[i] = f(i, (A x)_i)`. The
-    /// products are parallel once the matrix holds [`super::SERIAL_BELOW`] entries, which is
-    /// where they cost more than waking a thread.
+    /// `out[i] = f(i, (A x)_i)` for each row, row-parallel. The products are parallel once
+    /// the matrix holds [`super::SERIAL_BELOW`] entries, which is where they cost more than
+    /// waking a thread.
     fn rows_map(&self, x: &[f64], out: &mut [f64], f: impl Fn(usize, f64) -> f64 + Sync) {
         let min = min_len(self.nnz(), 1);
         out.par_chunks_mut(ROWS_PER_PART)
@@ -162,10 +163,10 @@ impl Sparse {
             .with_min_len(min)
             .for_each(|(b, (ys, p))| {
                 for (k, yi) in ys.iter_mut().enumerate() {
-                    let (a, e) = (p.start[k] as usize, p.start[k + 1] as usize);
-                    let ax = p.col[a..e]
+                    let (c, v) = p.row(k);
+                    let ax = c
                         .iter()
-                        .zip(&p.val[a..e])
+                        .zip(v)
                         .fold(0.0, |s, (j, w)| s + w * x[*j as usize]);
                     *yi = f(b * ROWS_PER_PART + k, ax);
                 }
