@@ -33,8 +33,14 @@ pub(super) fn jacobi(a: &Sparse) -> Vec<f64> {
             (d, sum / d)
         })
         .collect();
-    let rho = rows.iter().map(|r| r.1).fold(1.0, f64::max);
-    rows.iter().map(|r| 4.0 / (3.0 * rho * r.0)).collect()
+    let omega = damping(&rows);
+    rows.iter().map(|r| omega / r.0).collect()
+}
+
+/// ω = 4 / (3 ρ) of damped Jacobi, with ρ the largest Gershgorin ratio of `rows`, each
+/// (diagonal, Σ_j |a_ij| / a_ii), at least 1.
+fn damping(rows: &[(f64, f64)]) -> f64 {
+    4.0 / (3.0 * rows.iter().map(|r| r.1).fold(1.0, f64::max))
 }
 
 /// The strong couplings of each node, with their sizes: j ≠ i with |A_ij| ≥ STRENGTH ·
@@ -240,8 +246,7 @@ pub(super) fn prolongator(a: &Sparse, strong: &[bool], tentative: &Sparse, block
             (diagonal, (d.abs() + off + own) / diagonal)
         })
         .collect();
-    let rho = rows.iter().map(|r| r.1).fold(1.0, f64::max);
-    let omega = 4.0 / (3.0 * rho);
+    let omega = damping(&rows);
     Sparse::build(a.rows(), tentative.cols, |i, sum| {
         let (c, v) = tentative.row(i);
         c.iter().zip(v).for_each(|(&j, &w)| sum.add(j, w));
