@@ -186,27 +186,12 @@ enum CaseAction {
     Show { name: String },
 }
 
-/// Stack of the worker threads, which run the whole command: the main thread's usual size.
-const WORKER_STACK_BYTES: usize = 8 << 20;
-
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    let command = cli.command.unwrap_or(Command::Run {
+    match execute(cli.command.unwrap_or(Command::Run {
         case: None,
         args: RunArgs::default(),
-    });
-    // The command runs on a worker of the thread pool, so that each of a step's parallel
-    // loops starts from inside the pool instead of waking it from outside and waiting
-    // (two context switches a loop; docs/performance.md). The pool still takes its size from
-    // RAYON_NUM_THREADS.
-    let pool = rayon::ThreadPoolBuilder::new()
-        .stack_size(WORKER_STACK_BYTES)
-        .build_global();
-    let outcome = match pool {
-        Ok(()) => rayon::scope(|_| execute(command)),
-        Err(_) => execute(command),
-    };
-    match outcome {
+    })) {
         Ok(()) => ExitCode::SUCCESS,
         Err(Failure::Input(message)) => {
             eprintln!("error: {message}");
