@@ -69,9 +69,8 @@ impl Multigrid {
     /// components are consecutive). `modes`, with `k` values a row, are the near-nullspace
     /// the prolongators keep (the rigid motions of a viscous operator); empty: the constant
     /// of each component.
-    pub(super) fn setup(&mut self, a: Sparse, block: usize, modes: &[f64], k: usize) {
+    pub(super) fn setup(&mut self, mut a: Sparse, mut block: usize, modes: &[f64], k: usize) {
         self.levels.clear();
-        let (mut a, mut block) = (a, block);
         let mut modes = (k > 0 && modes.len() == a.rows() * k).then(|| modes.to_vec());
         let mut nodes = a.rows() / block;
         loop {
