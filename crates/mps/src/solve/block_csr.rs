@@ -51,21 +51,24 @@ impl<const D: usize> SpdMatrix for BlockCsr<D> {
     fn mul(&self, x: &[f64], y: &mut [f64]) {
         y.par_chunks_mut(BLOCK * D)
             .zip(&self.chunks)
-            .for_each(|(ys, c)| chunk_mul::<D>(c, x, ys));
-    }
-
-    fn block_rows(&self) -> usize {
-        BLOCK * D
-    }
-
-    fn block_entries(&self, b: usize) -> usize {
-        self.chunks[b].val.len()
-    }
-
-    fn mul_blocks(&self, x: &[f64], y: &mut [f64], blocks: std::ops::Range<usize>) {
-        for (ys, c) in y.chunks_mut(BLOCK * D).zip(&self.chunks[blocks]) {
-            chunk_mul::<D>(c, x, ys);
-        }
+            .for_each(|(ys, c)| {
+                for (k, yk) in ys.chunks_exact_mut(D).enumerate() {
+                    let (a0, e) = (c.row_start[k] as usize, c.row_start[k + 1] as usize);
+                    let mut s = [0.0; D];
+                    for (&j, v) in c.col[a0..e]
+                        .iter()
+                        .zip(c.val[a0 * D * D..e * D * D].chunks_exact(D * D))
+                    {
+                        let xj = &x[j as usize * D..(j as usize + 1) * D];
+                        for (a, sa) in s.iter_mut().enumerate() {
+                            for (b, xb) in xj.iter().enumerate() {
+                                *sa += v[a * D + b] * xb;
+                            }
+                        }
+                    }
+                    yk.copy_from_slice(&s);
+                }
+            });
     }
 
     fn entries(&self, i: usize, cols: &mut Vec<u32>, vals: &mut Vec<f64>) {
@@ -95,28 +98,6 @@ impl<const D: usize> SpdMatrix for BlockCsr<D> {
                 out.extend((0..D).map(|a| own.map_or(0.0, |t| c.val[t * D * D + a * D + a])));
             }
         }
-    }
-}
-
-/// The chunk's rows of A x, into `y`: D running sums a block row. Not inlined, so that it
-/// is compiled with `y` and `x` known apart (docs/performance.md).
-#[inline(never)]
-fn chunk_mul<const D: usize>(c: &Chunk, x: &[f64], y: &mut [f64]) {
-    for (k, yk) in y.chunks_exact_mut(D).enumerate() {
-        let (a0, e) = (c.row_start[k] as usize, c.row_start[k + 1] as usize);
-        let mut s = [0.0; D];
-        for (&j, v) in c.col[a0..e]
-            .iter()
-            .zip(c.val[a0 * D * D..e * D * D].chunks_exact(D * D))
-        {
-            let xj = &x[j as usize * D..(j as usize + 1) * D];
-            for (a, sa) in s.iter_mut().enumerate() {
-                for (b, xb) in xj.iter().enumerate() {
-                    *sa += v[a * D + b] * xb;
-                }
-            }
-        }
-        yk.copy_from_slice(&s);
     }
 }
 

@@ -6,7 +6,7 @@ use rayon::prelude::*;
 /// Rows per storage block of a [`Csr`] matrix, which is the work item of its assembly and
 /// its product. Smaller than the reductions' chunk ([`super::dot`]) so that two threads share a matrix of a few thousand
 /// rows evenly; the products' sums are row by row, so this size leaves every bit unchanged.
-pub(super) const BLOCK: usize = 128;
+pub(super) const BLOCK: usize = 512;
 
 /// The rows `b · BLOCK ..` of a [`Csr`] matrix in compressed-sparse-row form (of a
 /// [`super::BlockCsr`], its block rows, a column and D × D values a block).
@@ -30,15 +30,6 @@ impl Chunk {
     pub(super) fn row(&self, k: usize) -> (&[u32], &[f64]) {
         let (a, e) = (self.row_start[k] as usize, self.row_start[k + 1] as usize);
         (&self.col[a..e], &self.val[a..e])
-    }
-
-    /// The chunk's rows of A x, into `y`. Not inlined, so that it is compiled with `y` and
-    /// `x` known apart (docs/performance.md).
-    #[inline(never)]
-    fn mul(&self, x: &[f64], y: &mut [f64]) {
-        for (k, yi) in y.iter_mut().enumerate() {
-            *yi = self.entries(k).fold(0.0, |s, (j, v)| s + v * x[j]);
-        }
     }
 
     fn entries(&self, k: usize) -> impl Iterator<Item = (usize, f64)> + '_ {
@@ -94,21 +85,11 @@ impl SpdMatrix for Csr {
     fn mul(&self, x: &[f64], y: &mut [f64]) {
         y.par_chunks_mut(BLOCK)
             .zip(&self.chunks)
-            .for_each(|(ys, c)| c.mul(x, ys));
-    }
-
-    fn block_rows(&self) -> usize {
-        BLOCK
-    }
-
-    fn block_entries(&self, b: usize) -> usize {
-        self.chunks[b].val.len()
-    }
-
-    fn mul_blocks(&self, x: &[f64], y: &mut [f64], blocks: std::ops::Range<usize>) {
-        for (ys, c) in y.chunks_mut(BLOCK).zip(&self.chunks[blocks]) {
-            c.mul(x, ys);
-        }
+            .for_each(|(ys, c)| {
+                for (k, yi) in ys.iter_mut().enumerate() {
+                    *yi = c.entries(k).fold(0.0, |s, (j, v)| s + v * x[j]);
+                }
+            });
     }
 
     fn entries(&self, i: usize, cols: &mut Vec<u32>, vals: &mut Vec<f64>) {

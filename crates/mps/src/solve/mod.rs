@@ -10,9 +10,7 @@
 mod amg;
 mod block_csr;
 mod csr;
-mod jacobi;
 mod sparse;
-mod team;
 
 pub use block_csr::BlockCsr;
 pub use csr::Csr;
@@ -28,13 +26,6 @@ pub trait SpdMatrix: Sync {
     fn rows(&self) -> usize;
     /// y = A x.
     fn mul(&self, x: &[f64], y: &mut [f64]);
-    /// Rows per storage block, the unit a team of threads shares (a multiple of
-    /// [`jacobi::PART`]).
-    fn block_rows(&self) -> usize;
-    /// The stored entries of storage block `b`.
-    fn block_entries(&self, b: usize) -> usize;
-    /// The rows of A x in the storage blocks `blocks`, into `y`, which holds just those rows.
-    fn mul_blocks(&self, x: &[f64], y: &mut [f64], blocks: std::ops::Range<usize>);
     /// The diagonal entries, in row order.
     fn diagonal(&self, out: &mut Vec<f64>);
     /// Pushes the columns and values of scalar row `i`.
@@ -145,9 +136,6 @@ pub struct Pcg {
     p: Vec<f64>,
     q: Vec<f64>,
     inv_diag: Vec<f64>,
-    /// The Jacobi solve's partial sums, and the work of its matrix's first blocks.
-    partial: Vec<f64>,
-    work: Vec<usize>,
     multigrid: Multigrid,
     /// The near-nullspace a multigrid keeps, `mode_count` values a row ([`Pcg::set_modes`]).
     modes: Vec<f64>,
@@ -171,20 +159,6 @@ impl Pcg {
         x: &mut [f64],
         s: SolverSettings,
     ) -> SolveStats {
-        match s.preconditioner {
-            Preconditioner::Jacobi => self.solve_jacobi(a, b, x, s),
-            Preconditioner::Multigrid => self.solve_multigrid(a, b, x, s),
-        }
-    }
-
-    /// Solves A x = b preconditioned by one multigrid V-cycle, from the given `x`.
-    fn solve_multigrid(
-        &mut self,
-        a: &impl SpdMatrix,
-        b: &[f64],
-        x: &mut [f64],
-        s: SolverSettings,
-    ) -> SolveStats {
         let n = a.rows();
         let bnorm = dot(b, b).sqrt();
         if n == 0 || bnorm == 0.0 {
@@ -195,9 +169,17 @@ impl Pcg {
                 converged: true,
             };
         }
-        let matrix = Sparse::build_unique(n, n, |i, c, v| a.entries(i, c, v));
-        self.multigrid
-            .setup(matrix, a.block(), &self.modes, self.mode_count);
+        let multigrid = s.preconditioner == Preconditioner::Multigrid;
+        if multigrid {
+            let matrix = Sparse::build_unique(n, n, |i, c, v| a.entries(i, c, v));
+            self.multigrid
+                .setup(matrix, a.block(), &self.modes, self.mode_count);
+        } else {
+            a.diagonal(&mut self.inv_diag);
+            self.inv_diag
+                .iter_mut()
+                .for_each(|d| *d = if *d > 0.0 { 1.0 / *d } else { 1.0 });
+        }
         for v in [&mut self.r, &mut self.z, &mut self.p, &mut self.q] {
             v.resize(n, 0.0);
         }
@@ -209,7 +191,18 @@ impl Pcg {
             .zip(&self.q)
             .with_min_len(min)
             .for_each(|((r, b), q)| *r = b - q);
-        self.multigrid.apply(&self.r, &mut self.z);
+        let precondition = |z: &mut [f64], r: &[f64], d: &[f64]| {
+            z.par_iter_mut()
+                .zip(r)
+                .zip(d)
+                .with_min_len(min)
+                .for_each(|((z, r), d)| *z = r * d);
+        };
+        if multigrid {
+            self.multigrid.apply(&self.r, &mut self.z);
+        } else {
+            precondition(&mut self.z, &self.r, &self.inv_diag);
+        }
         self.p.copy_from_slice(&self.z);
         let mut rz = dot(&self.r, &self.z);
         let mut rel = dot(&self.r, &self.r).sqrt() / bnorm;
@@ -220,9 +213,13 @@ impl Pcg {
             if pq <= 0.0 {
                 break;
             }
-            let rr = self.advance(x, rz / pq);
-            self.multigrid.apply(&self.r, &mut self.z);
-            let rz_new = dot(&self.r, &self.z);
+            let (rz_new, rr) = if multigrid {
+                let rr = self.advance(x, rz / pq);
+                self.multigrid.apply(&self.r, &mut self.z);
+                (dot(&self.r, &self.z), rr)
+            } else {
+                self.update(x, rz / pq)
+            };
             let beta = rz_new / rz;
             rz = rz_new;
             self.p
@@ -259,6 +256,36 @@ impl Pcg {
             })
             .collect();
         partial.iter().sum()
+    }
+
+    /// One pass of the CG update: x += α p, r −= α q, z = M⁻¹ r; returns r · z and r · r,
+    /// each summed as `dot` sums (fixed chunks, in order), so the result does not depend on
+    /// the thread count.
+    fn update(&mut self, x: &mut [f64], alpha: f64) -> (f64, f64) {
+        let partial: Vec<(f64, f64)> = x
+            .par_chunks_mut(CHUNK)
+            .zip(self.r.par_chunks_mut(CHUNK))
+            .zip(self.z.par_chunks_mut(CHUNK))
+            .zip(self.p.par_chunks(CHUNK))
+            .zip(self.q.par_chunks(CHUNK))
+            .zip(self.inv_diag.par_chunks(CHUNK))
+            .with_min_len(min_chunks(self.q.len()))
+            .map(|(((((x, r), z), p), q), d)| {
+                let (mut rz, mut rr) = (0.0, 0.0);
+                for k in 0..x.len() {
+                    x[k] += alpha * p[k];
+                    r[k] -= alpha * q[k];
+                    z[k] = r[k] * d[k];
+                    rz += r[k] * z[k];
+                    rr += r[k] * r[k];
+                }
+                (rz, rr)
+            })
+            .collect();
+        (
+            partial.iter().map(|p| p.0).sum(),
+            partial.iter().map(|p| p.1).sum(),
+        )
     }
 }
 
