@@ -106,11 +106,7 @@ pub fn run(quick: bool, json: bool, multigrid: bool) -> Result<(), String> {
     }
     let settings = uct::UctSettings {
         max_strain: UCT_STRAIN,
-        viscosity_preconditioner: if multigrid {
-            Preconditioner::Multigrid
-        } else {
-            Preconditioner::Jacobi
-        },
+        viscosity_preconditioner: Preconditioner::multigrid_if(multigrid),
         ramp_strain: 0.0,
         ..uct::UctSettings::default()
     };

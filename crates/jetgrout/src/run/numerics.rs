@@ -16,14 +16,6 @@ pub fn kernel<const D: usize>(n: &Numerics, l0: f64) -> Kernel {
     Kernel::new(D, l0, n.re_number_density, n.re_laplacian)
 }
 
-fn preconditioner(multigrid: bool) -> Preconditioner {
-    if multigrid {
-        Preconditioner::Multigrid
-    } else {
-        Preconditioner::Jacobi
-    }
-}
-
 /// Sets every numerics field of `config` from `n`; what it does not cover (domain, time
 /// step, gravity, the viscous solver) is left as it is.
 pub fn configure<const D: usize>(n: &Numerics, l0: f64, config: &mut Config<D>) {
@@ -41,9 +33,9 @@ pub fn configure<const D: usize>(n: &Numerics, l0: f64, config: &mut Config<D>) 
     config.pressure.compressibility_per_pa = n.compressibility_per_pa;
     config.pressure.solver.relative_tolerance = n.ppe_tolerance;
     config.pressure.solver.max_iterations = n.ppe_max_iterations;
-    config.pressure.solver.preconditioner = preconditioner(n.ppe_multigrid);
+    config.pressure.solver.preconditioner = Preconditioner::multigrid_if(n.ppe_multigrid);
     if let ViscosityScheme::Implicit(s) | ViscosityScheme::Auto(s) = &mut config.viscosity {
-        s.preconditioner = preconditioner(n.viscosity_multigrid);
+        s.preconditioner = Preconditioner::multigrid_if(n.viscosity_multigrid);
     }
     config.pressure.clamp_negative = n.clamp_negative_pressure;
     config.pressure.gradient = if n.corrected_gradient {

@@ -119,6 +119,18 @@ pub enum Preconditioner {
     Multigrid,
 }
 
+impl Preconditioner {
+    /// The multigrid where `multigrid`, else Jacobi: the on/off switches of the case file
+    /// and the command line.
+    pub fn multigrid_if(multigrid: bool) -> Self {
+        if multigrid {
+            Self::Multigrid
+        } else {
+            Self::Jacobi
+        }
+    }
+}
+
 /// What a solve did.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct SolveStats {

@@ -2,9 +2,9 @@
 //! built in parallel, its product, its transpose and the sparse product of two of them.
 //!
 //! Rows are stored in parts of `ROWS_PER_PART`, each a [`Chunk`] of the engine's CSR, built
-//! by one work item and kept as it was built (no copy into one array). Every row is computed on its own, its columns in the
-//! order they first appear and its sums in a fixed order, so each result is the same on any
-//! thread count.
+//! by one work item and kept as it was built (no copy into one array). Every row is computed
+//! on its own, its columns in the order they first appear and its sums in a fixed order, so
+//! each result is the same on any thread count.
 
 use super::csr::Chunk;
 use super::min_len;
