@@ -206,9 +206,12 @@ pub fn run_case(
     }
     if let Some(c) = &summary.column {
         println!(
-            "soilcrete column: largest diameter {:.3} m (mean {:.3} m), height {:.3} m, volume {:.4} m{}, {} particles",
+            "soilcrete column (grout fraction ≥ {}): diameter {:.3} m (largest slice; formed slices {:.3} ± {:.3} m; farthest particles {:.3} m), height {:.3} m, volume {:.4} m{}, {} particles",
+            c.grout_fraction_threshold,
             c.column_diameter_m,
             c.mean_diameter_m,
+            c.diameter_spread_m,
+            c.calliper_diameter_m,
             c.column_height_m,
             c.volume_m3,
             if summary.dimension == 3 {

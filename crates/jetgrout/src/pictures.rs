@@ -163,8 +163,8 @@ pub fn write<const D: usize>(
             ["x [m]", "y [m]"],
             &layers(projected(sim, flags, ground, cut, (0, 1))),
             &[
-                circle(column.column_diameter_m, "largest diameter"),
-                circle(column.mean_diameter_m, "mean diameter"),
+                circle(column.column_diameter_m, "area-equivalent diameter"),
+                circle(column.calliper_diameter_m, "farthest particles (calliper)"),
             ],
             bar,
             &path,
@@ -181,7 +181,10 @@ pub fn write<const D: usize>(
             ),
             ["x [m]", "y [m] (revolved)"],
             &layers(revolved(sim, flags, ground, axis[0], s.z_m)),
-            &[centre(column.column_diameter_m, "largest diameter")],
+            &[
+                centre(column.column_diameter_m, "width-equivalent diameter"),
+                centre(s.calliper_diameter_m, "farthest particles (calliper)"),
+            ],
             bar,
             &path,
         )?;
@@ -212,7 +215,7 @@ pub fn write<const D: usize>(
                 y_label: "level relative to the original ground surface [m]".into(),
                 series: vec![
                     Series {
-                        label: "largest (calliper)".into(),
+                        label: "area-equivalent".into(),
                         points: column
                             .slices
                             .iter()
@@ -221,11 +224,11 @@ pub fn write<const D: usize>(
                         style: Style::Line,
                     },
                     Series {
-                        label: "mean".into(),
+                        label: "farthest particles (calliper)".into(),
                         points: column
                             .slices
                             .iter()
-                            .map(|s| (s.mean_diameter_m, depth(s.z_m)))
+                            .map(|s| (s.calliper_diameter_m, depth(s.z_m)))
                             .collect(),
                         style: Style::Dashed,
                     },
@@ -332,8 +335,9 @@ rod_radius = "20 mm"
         let case = Case::from_toml(text, "column3d.toml").expect("valid case");
         let sim = build::<3>(&case).expect("builds");
         let tracker = Tracker::new(case.column.clone().unwrap(), &sim);
-        let flags = tracker.flags(&sim);
-        let column = tracker.measure(&sim, &flags);
+        let field = tracker.field(&sim);
+        let flags = field.soilcrete.clone();
+        let column = tracker.measure(&sim, &field);
         assert!((column.column_diameter_m - 0.2).abs() < 0.021, "{column:?}");
         assert!((column.column_height_m - 0.2).abs() < 1e-9, "{column:?}");
         assert_eq!(column.slices.len(), 10);
@@ -422,7 +426,8 @@ plane = "vertical"
         let case = Case::from_toml(text, "section.toml").expect("valid case");
         let sim = build::<2>(&case).expect("builds");
         let tracker = Tracker::new(case.column.clone().unwrap(), &sim);
-        let flags = tracker.flags(&sim);
+        let field = tracker.field(&sim);
+        let flags = field.soilcrete.clone();
         let z = 0.21;
         let [ground, soilcrete, _, rod] = revolved(&sim, &flags, 0, 0.0, z);
         assert!(!soilcrete.is_empty() && !rod.is_empty());
@@ -450,7 +455,7 @@ plane = "vertical"
         }
         // The tank's floor (no body) is left out, the rod is kept.
         assert!(rod.iter().all(|q| q.0.hypot(q.1) <= 0.02 + 1e-9));
-        let column = tracker.measure(&sim, &flags);
+        let column = tracker.measure(&sim, &field);
         let dir = std::env::temp_dir().join(format!("jetgrout-section-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let written = write(&dir, &sim, &tracker, &flags, &column).expect("pictures");

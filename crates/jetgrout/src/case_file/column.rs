@@ -11,6 +11,11 @@ use crate::model::{
 use crate::units::Dimension;
 use toml::Spanned;
 
+/// The grout fraction from which the mixture is soilcrete, unless the case says otherwise:
+/// Table 1 gives 87 L of slurry to a column of about 0.6 m³, a mean grout content of 0.14 at
+/// most, so the threshold must lie well below it (docs/verification-jet.md, sensitivity).
+pub const DEFAULT_GROUT_FRACTION: f64 = 0.1;
+
 /// The `[column]` table: which materials are ground and grout, the rod, and in 2D the plane.
 pub(super) fn read_column(
     c: &Checker,
@@ -101,6 +106,19 @@ pub(super) fn read_column(
         mixing_distance_m: match &r.mixing_distance {
             Some(q) => c.positive("column.mixing_distance", q, Dimension::Length)?,
             None => 1.5 * spacing_m,
+        },
+        grout_fraction: match &r.grout_fraction {
+            Some(q) => match c.positive("column.grout_fraction", q, Dimension::Dimensionless)? {
+                f if f <= 1.0 => f,
+                f => {
+                    return c.err(
+                        "column.grout_fraction",
+                        q.span(),
+                        format!("is a fraction of the mixture, at most 1; got {f}"),
+                    );
+                }
+            },
+            None => DEFAULT_GROUT_FRACTION,
         },
     })
 }

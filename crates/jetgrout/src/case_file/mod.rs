@@ -14,6 +14,7 @@ mod settings;
 mod tests;
 mod warnings;
 
+pub use column::DEFAULT_GROUT_FRACTION;
 pub use warnings::YIELD_PARAMETER_WARNING;
 
 use crate::model::{Case, MaterialSpec, NozzleSpec, Region, RegionKind};

@@ -54,6 +54,7 @@ pub(super) struct RawColumn {
     pub(super) plane: Option<Spanned<String>>,
     pub(super) surface: Option<Q>,
     pub(super) mixing_distance: Option<Q>,
+    pub(super) grout_fraction: Option<Q>,
 }
 
 #[derive(Deserialize, Debug)]

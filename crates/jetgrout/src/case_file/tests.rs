@@ -336,7 +336,24 @@ fn reads_a_jet_grouting_column() {
     assert_eq!(col.plane, Plane::Vertical);
     assert_eq!(col.surface_m, 1.2, "the top of the ground box");
     assert_eq!(col.mixing_distance_m, 0.03);
+    assert_eq!(col.grout_fraction, 0.1);
     assert_eq!(c.regions[1].kind, RegionKind::Void);
+    let c = Case::from_toml(
+        &grouting(
+            BORE_AND_LIFT,
+            "plane = \"vertical\"\ngrout_fraction = \"25 %\"",
+        ),
+        "g",
+    )
+    .unwrap();
+    assert_eq!(c.column.unwrap().grout_fraction, 0.25);
+    for bad in ["1.5", "0", "-0.1"] {
+        let e = error_of(&grouting(
+            BORE_AND_LIFT,
+            &format!("plane = \"vertical\"\ngrout_fraction = {bad}"),
+        ));
+        assert!(e.contains("column.grout_fraction"), "{e}");
+    }
 }
 
 #[test]

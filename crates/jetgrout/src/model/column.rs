@@ -25,5 +25,8 @@ pub struct ColumnSpec {
     /// The ground surface height (m); above it is discharged mud. Infinite in a slab.
     pub surface_m: f64,
     pub rod_radius_m: f64,
+    /// The radius over which a particle's grout fraction is taken.
     pub mixing_distance_m: f64,
+    /// The grout fraction from which a particle is soilcrete.
+    pub grout_fraction: f64,
 }

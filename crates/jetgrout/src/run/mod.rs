@@ -22,7 +22,7 @@ use folder::Folder;
 pub use folder::{MANIFEST, check as check_output_folder};
 use mps::Kind;
 use mps::io::csv;
-use outputs::{Outputs, frame, io_err, soilcrete_field};
+use outputs::{Outputs, frame, io_err, soilcrete_fields};
 use serde::Serialize;
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -274,28 +274,32 @@ fn run_dim<const D: usize>(
     }
     let wall = tally.earlier_wall_s + started.elapsed().as_secs_f64();
     let final_csv = out.folder.file("final.csv")?;
-    let flags = tracker.as_ref().map(|t| t.flags(&sim));
-    csv::write(&final_csv, &frame(&sim, &soilcrete_field(&flags))).map_err(io_err(&final_csv))?;
+    let field = tracker.as_ref().map(|t| t.field(&sim));
+    csv::write(&final_csv, &frame(&sim, &soilcrete_fields(field.as_ref())))
+        .map_err(io_err(&final_csv))?;
     let column = tracker
         .as_ref()
-        .zip(flags.as_ref())
+        .zip(field.as_ref())
         .map(|(t, f)| t.measure(&sim, f));
     let mut pictures = Vec::new();
-    if let (Some(t), Some(f), Some(c)) = (&tracker, &flags, &column) {
+    if let (Some(t), Some(f), Some(c)) = (&tracker, &field, &column) {
         let path = out.folder.file("column.csv")?;
-        let mut text = String::from("z_m,diameter_m,mean_diameter_m,particles\n");
+        let mut text =
+            String::from("z_m,diameter_m,calliper_diameter_m,particles,grout_fraction\n");
         for s in &c.slices {
             text += &format!(
-                "{},{},{},{}\n",
-                s.z_m, s.diameter_m, s.mean_diameter_m, s.particles
+                "{},{},{},{},{}\n",
+                s.z_m, s.diameter_m, s.calliper_diameter_m, s.particles, s.grout_fraction
             );
         }
         std::fs::write(&path, text).map_err(io_err(&path))?;
         if c.soilcrete_particles > 0 {
             let written =
-                pictures::write(&opts.out_dir, &sim, t, f, c).map_err(|e| RunError::Output {
-                    path: opts.out_dir.display().to_string(),
-                    reason: e.to_string(),
+                pictures::write(&opts.out_dir, &sim, t, &f.soilcrete, c).map_err(|e| {
+                    RunError::Output {
+                        path: opts.out_dir.display().to_string(),
+                        reason: e.to_string(),
+                    }
                 })?;
             for p in &written {
                 if let Some(name) = p.file_name().and_then(|n| n.to_str()) {

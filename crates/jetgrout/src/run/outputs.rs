@@ -3,7 +3,7 @@
 use super::RunError;
 use super::folder::Folder;
 use super::tally::Cursors;
-use crate::soilcrete::Tracker;
+use crate::soilcrete::{self, Tracker};
 use mps::Simulation;
 use mps::io::{Field, Frame, csv, vtu};
 use std::path::Path;
@@ -72,8 +72,8 @@ impl Outputs {
     ) -> Result<(), RunError> {
         let name = format!("frame_{:05}.vtu", self.cursors.vtk.len());
         let path = self.folder.file(&format!("vtk/{name}"))?;
-        let flags = tracker.map(|t| t.flags(sim));
-        vtu::write(&path, &frame(sim, &soilcrete_field(&flags))).map_err(io_err(&path))?;
+        let field = tracker.map(|t| t.field(sim));
+        vtu::write(&path, &frame(sim, &soilcrete_fields(field.as_ref()))).map_err(io_err(&path))?;
         self.cursors.vtk.push((sim.time_s(), name));
         // Rewritten after every frame, so that a run that stops early leaves a valid series.
         let pvd = self.folder.file("vtk/particles.pvd")?;
@@ -109,12 +109,20 @@ pub(super) fn frame<'a, const D: usize>(
     }
 }
 
-pub(super) fn soilcrete_field(flags: &Option<Vec<f64>>) -> Vec<Field<'_>> {
-    flags
-        .iter()
-        .map(|f| Field {
-            name: "soilcrete",
-            values: f,
+pub(super) fn soilcrete_fields(field: Option<&soilcrete::Field>) -> Vec<Field<'_>> {
+    field
+        .into_iter()
+        .flat_map(|f| {
+            [
+                Field {
+                    name: "grout_fraction",
+                    values: &f.grout_fraction,
+                },
+                Field {
+                    name: "soilcrete",
+                    values: &f.soilcrete,
+                },
+            ]
         })
         .collect()
 }

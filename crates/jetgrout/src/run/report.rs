@@ -314,13 +314,22 @@ fn results(p: &mut Page, dir: &Path, s: &Value, name: &str) {
     let e = &s["estimate"];
     let mut rows = vec![
         vec![
-            "largest diameter (m)".into(),
+            "diameter, largest slice (m)".into(),
             sig(num(&column["column_diameter_m"]), 3),
             sig(num(&e["column_diameter_m"]), 3),
         ],
         vec![
-            "mean diameter (m)".into(),
-            sig(num(&column["mean_diameter_m"]), 3),
+            "diameter, formed slices: mean ± spread (m)".into(),
+            format!(
+                "{} ± {}",
+                sig(num(&column["mean_diameter_m"]), 3),
+                sig(num(&column["diameter_spread_m"]), 2)
+            ),
+            String::new(),
+        ],
+        vec![
+            "diameter, farthest particles (m)".into(),
+            sig(num(&column["calliper_diameter_m"]), 3),
             String::new(),
         ],
         vec![
@@ -334,6 +343,15 @@ fn results(p: &mut Page, dir: &Path, s: &Value, name: &str) {
             String::new(),
         ],
         vec![
+            "grout fraction of soilcrete: threshold, mean".into(),
+            format!(
+                "{}, {}",
+                sig(num(&column["grout_fraction_threshold"]), 2),
+                sig(num(&column["mean_grout_fraction"]), 2)
+            ),
+            String::new(),
+        ],
+        vec![
             "soilcrete particles".into(),
             column["soilcrete_particles"].to_string(),
             String::new(),
@@ -342,7 +360,7 @@ fn results(p: &mut Page, dir: &Path, s: &Value, name: &str) {
     let paper = PAPER_CASES.contains(&name);
     if paper {
         rows[0].push(sig(PAPER_DIAMETER_M, 3));
-        rows[2].push(sig(PAPER_HEIGHT_M, 3));
+        rows[3].push(sig(PAPER_HEIGHT_M, 3));
     }
     let mut header = vec!["", "this run", "analytical estimate"];
     if paper {
@@ -350,18 +368,18 @@ fn results(p: &mut Page, dir: &Path, s: &Value, name: &str) {
     }
     p.table(&header, &rows);
     if let Ok(text) = std::fs::read_to_string(dir.join("column.csv")) {
-        let mut largest = Vec::new();
-        let mut mean = Vec::new();
+        let mut equivalent = Vec::new();
+        let mut calliper = Vec::new();
         for line in text.lines().skip(1) {
             let f: Vec<f64> = line.split(',').filter_map(|x| x.parse().ok()).collect();
             if f.len() >= 3 {
-                largest.push((f[0], f[1]));
-                mean.push((f[0], f[2]));
+                equivalent.push((f[0], f[1]));
+                calliper.push((f[0], f[2]));
             }
         }
         let mut chart = Chart::new("Diameter against depth", "z (m)", "diameter (m)")
-            .series("largest", largest)
-            .series("mean", mean);
+            .series("area-equivalent", equivalent)
+            .series("farthest particles", calliper);
         chart.points = true;
         p.chart(&chart);
     }
