@@ -195,3 +195,57 @@ pub(super) fn check_grouting_zone(
     }
     Ok(())
 }
+
+/// Every jet on the rod must be able to cut the ground: its dynamic pressure ½ρu0² (Eq. 1)
+/// above the ground's yield value, where the estimate's reach (the distance at which the
+/// decaying jet's ½ρu² falls to τy) is zero.
+pub(super) fn check_jets_cut(
+    c: &Checker,
+    col: &ColumnSpec,
+    span: std::ops::Range<usize>,
+    materials: &[MaterialSpec],
+    nozzles: &[NozzleSpec],
+    stages: &[StageSpec],
+) -> Result<(), CaseError> {
+    let mps::Rheology::Bingham {
+        yield_stress_pa: tau,
+        ..
+    } = materials[col.ground].rheology
+    else {
+        return Ok(());
+    };
+    let stage_jets = stages
+        .iter()
+        .enumerate()
+        .filter(|(_, st)| st.body == col.body);
+    let stage_jets = stage_jets.filter_map(|(k, st)| {
+        let sp = st.spray.as_ref()?;
+        Some((
+            format!("stage[{k}].pressure"),
+            sp.material,
+            sp.speed_m_per_s,
+        ))
+    });
+    let own_jets = nozzles
+        .iter()
+        .enumerate()
+        .filter(|(_, n)| n.body == Some(col.body))
+        .map(|(j, n)| (format!("nozzle[{j}].pressure"), n.material, n.speed_m_per_s));
+    for (key, material, speed) in stage_jets.chain(own_jets) {
+        let m = &materials[material];
+        let dynamic = 0.5 * m.density_kg_per_m3 * speed * speed;
+        if dynamic <= tau {
+            return c.err(
+                &key,
+                span,
+                format!(
+                    "the {} jet's dynamic pressure ½ρu² = {:.4} kPa ({speed:.3} m/s) is not above the ground's yield value of {:.4} kPa: it cannot cut the ground",
+                    m.name,
+                    dynamic / 1e3,
+                    tau / 1e3
+                ),
+            );
+        }
+    }
+    Ok(())
+}

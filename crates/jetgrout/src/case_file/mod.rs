@@ -109,6 +109,7 @@ impl Case {
                     &mut materials,
                 )?;
                 column::check_grouting_zone(&c, &spec, col.span(), &regions, &nozzles, &stages)?;
+                column::check_jets_cut(&c, &spec, col.span(), &materials, &nozzles, &stages)?;
                 Some(spec)
             }
             None => None,

@@ -383,6 +383,12 @@ fn bad_grouting_input_names_the_field() {
         e.contains("stage[1].vertical_speed") && e.contains("needs motion"),
         "{e}"
     );
+    let weak = BORE_AND_LIFT.replace("pressure = \"18 MPa\"", "pressure = \"20 kPa\"");
+    let e = error_of(&grouting(&weak, "plane = \"vertical\""));
+    assert!(
+        e.contains("stage[1].pressure") && e.contains("cannot cut the ground"),
+        "{e}"
+    );
     let zero = BORE_AND_LIFT.replace("flow = 0.5", "flow = 0");
     let e = error_of(&grouting(&zero, "plane = \"vertical\""));
     assert!(e.contains("stage[1].flow") && e.contains("positive"), "{e}");
