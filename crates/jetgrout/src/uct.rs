@@ -20,15 +20,12 @@
 //! carries 2τy + 3ηp ε̇ ≈ qu. The two branches meet at ε̇ = γ̇c/1.5.
 
 use crate::guideline::SoilParameters;
-use crate::model::Scheme;
-use mps::geometry::{self, Region, Role, Shape};
+use crate::model::{BodySpec, Case, MaterialSpec, Region, RegionKind, RegionShape, Scheme};
+use mps::geometry;
 use mps::solve::Preconditioner;
 use mps::terms::pressure::PressureGradient;
 use mps::terms::viscosity::ViscousForm;
-use mps::{
-    Body, Config, Domain, Kind, Material, NO_BODY, Rheology, ShearRateInvariant, Simulation,
-    StepError, Vect,
-};
+use mps::{Config, Domain, Kind, Rheology, ShearRateInvariant, Simulation, StepError, Vect};
 use serde::Serialize;
 
 /// The default axial strain rate, 1.45 %/min: the rate implied by the paper's Table 3 and
@@ -219,89 +216,132 @@ impl UctSettings {
 pub const DEFAULT_RAMP_STRAIN: f64 = 0.001;
 
 /// The body index of each platen.
-const BOTTOM: u16 = 0;
-const TOP: u16 = 1;
+const BOTTOM: usize = 0;
+const TOP: usize = 1;
 
-/// Builds the specimen between its platens.
-fn build<const D: usize>(
-    soil: &Rheology,
-    s: &UctSettings,
-) -> Result<(Simulation<D>, f64), UctError> {
+/// The test as a case: the specimen between its platens, each a body, on the creeping-flow
+/// scheme, built through the same set-up as every case run ([`crate::run::build_with`]).
+fn case_of<const D: usize>(soil: &Rheology, s: &UctSettings) -> Case {
     let l0 = s.spacing_m;
     let r = 0.5 * s.diameter_m;
     let h = s.height_m;
-    // The engine's default kernels; the domain is set once the platens are sized.
-    let mut config = Config::new(Domain::<D>::new(Vect::<D>::zeros(), Vect::<D>::zeros()), l0);
-    let re_max = config.kernel.re_max();
-    let thickness = geometry::wall_thickness(re_max, l0);
+    // The engine's defaults for what a case sets and the test does not (gravity, Courant
+    // number, the smallest step), and its kernel for the platens' thickness.
+    let defaults = Config::<D>::new(Domain::new(Vect::zeros(), Vect::zeros()), l0);
+    let thickness = geometry::wall_thickness(defaults.kernel.re_max(), l0);
     // The platens reach a radius beyond the specimen for the barrelling of large strains.
     let reach = 1.6 * r + 2.0 * l0;
     // The lattice points lie at (k + 1/2) l0; an axis through one of them puts particle
     // centres on the nominal surface when the radius is a multiple of l0.
-    let mut base = Vect::<D>::repeat(0.5 * l0);
+    let mut base = vec![0.5 * l0; D];
     base[D - 1] = 0.0;
-    let mut lo = base.add_scalar(-reach);
-    let mut hi = base.add_scalar(reach);
-    lo[D - 1] = -thickness;
-    hi[D - 1] = h + thickness;
-    let domain = Domain::<D>::new(lo, hi);
-    let platen = |z0: f64, body: u16| {
-        let mut min = base.add_scalar(-reach);
-        let mut max = base.add_scalar(reach);
-        min[D - 1] = z0;
-        max[D - 1] = z0 + thickness;
+    let around = |z0: f64, z1: f64| {
+        let mut min: Vec<f64> = base.iter().map(|b| b - reach).collect();
+        let mut max: Vec<f64> = base.iter().map(|b| b + reach).collect();
+        (min[D - 1], max[D - 1]) = (z0, z1);
+        (min, max)
+    };
+    let platen = |z0: f64, body: usize| {
+        let (min, max) = around(z0, z0 + thickness);
         Region {
-            shape: Shape::Box { min, max },
-            role: Role::Wall,
+            kind: RegionKind::Wall,
+            shape: RegionShape::Box { min, max },
             material: 1,
-            body,
+            body: Some(body),
         }
     };
-    let mut axis = Vect::<D>::zeros();
+    let mut axis = vec![0.0; D];
     axis[D - 1] = 1.0;
     let specimen = Region {
-        shape: Shape::Cylinder {
-            base,
+        kind: RegionKind::Fluid,
+        shape: RegionShape::Cylinder {
+            base: base.clone(),
             axis,
-            radius: r + 0.5 * l0,
-            height: h,
+            radius_m: r + 0.5 * l0,
+            height_m: h,
         },
-        role: Role::Fluid,
         material: 0,
-        body: NO_BODY,
+        body: None,
     };
-    let regions = [platen(-thickness, BOTTOM), platen(h, TOP), specimen];
-    let particles = geometry::fill(&domain, l0, re_max, &regions)
-        .map_err(|e| UctError::Setup(e.to_string()))?;
-    config.domain = domain;
-    config.max_time_step_s = s.strain_per_step / s.strain_rate_per_s;
-    config.shear_rate_invariant = s.invariant;
-    // The creeping-flow scheme, through the same mapping as every case run. With the
-    // Laplacian viscous term (an option of the test) the surface pressure is the viscous
-    // normal stress, which the minimum-pressure gradient carries (docs/verification-uct.md).
-    crate::run::configure(&Scheme::CreepingFlow.numerics(), l0, &mut config);
-    if s.viscous_form == ViscousForm::Laplacian {
-        config.viscous_form = ViscousForm::Laplacian;
-        config.pressure.gradient = PressureGradient::MinimumPressure;
+    let (domain_min, domain_max) = around(-thickness, h + thickness);
+    let material = |name: &str, rheology: Rheology| MaterialSpec {
+        name: name.into(),
+        density_kg_per_m3: s.density_kg_per_m3,
+        rheology,
+        surface_tension_n_per_m: 0.0,
+    };
+    let body = |name: &str, z: f64| {
+        let mut centre_m = vec![0.0; D];
+        centre_m[D - 1] = z;
+        BodySpec {
+            name: name.into(),
+            centre_m,
+            velocity_m_per_s: vec![0.0; D],
+            angular_velocity_rad_per_s: 0.0,
+        }
+    };
+    let dt = s.strain_per_step / s.strain_rate_per_s;
+    Case {
+        name: "uct".into(),
+        description: "virtual unconfined compression test".into(),
+        dimension: D,
+        spacing_m: l0,
+        end_time_s: s.max_strain / s.strain_rate_per_s,
+        gravity_m_per_s2: defaults.gravity_m_per_s2.iter().copied().collect(),
+        domain_min,
+        domain_max,
+        periodic: vec![false; D],
+        max_time_step_s: dt,
+        min_time_step_s: defaults.min_time_step_s,
+        first_time_step_s: None,
+        courant: defaults.courant,
+        scheme: Scheme::CreepingFlow,
+        numerics_overrides: Vec::new(),
+        numerics: Scheme::CreepingFlow.numerics(),
+        vtk_every_s: None,
+        csv_every_s: None,
+        materials: vec![
+            material("soil", *soil),
+            material(
+                "platen",
+                Rheology::Newtonian {
+                    viscosity_pa_s: 0.0,
+                },
+            ),
+        ],
+        regions: vec![platen(-thickness, BOTTOM), platen(h, TOP), specimen],
+        nozzles: Vec::new(),
+        bodies: vec![body("bottom platen", 0.0), body("top platen", h)],
+        stages: Vec::new(),
+        column: None,
+        reduction: None,
+        warnings: Vec::new(),
     }
-    // Slow creep: the last solve's velocities are the better start (docs/performance.md).
-    config.viscous_warm_start = true;
-    config.viscosity = mps::simulation::ViscosityScheme::Implicit(mps::solve::SolverSettings {
-        relative_tolerance: 1e-8,
-        max_iterations: 20_000,
-        preconditioner: s.viscosity_preconditioner,
-    });
-    let materials = vec![
-        Material::new("soil", s.density_kg_per_m3, *soil),
-        Material::newtonian("platen", s.density_kg_per_m3, 0.0),
-    ];
-    let mut sim = Simulation::new(config, particles, materials);
-    let mut top = Vect::<D>::zeros();
-    top[D - 1] = h;
-    sim.set_bodies(vec![
-        Body::new("bottom platen", Vect::<D>::zeros()),
-        Body::new("top platen", top),
-    ]);
+}
+
+/// Builds the specimen between its platens, with the test's own viscous solve.
+fn build<const D: usize>(
+    soil: &Rheology,
+    s: &UctSettings,
+) -> Result<(Simulation<D>, f64), UctError> {
+    let sim = crate::run::build_with::<D>(&case_of::<D>(soil, s), |config| {
+        config.shear_rate_invariant = s.invariant;
+        // With the Laplacian viscous term (an option of the test) the surface pressure is
+        // the viscous normal stress, which the minimum-pressure gradient carries
+        // (docs/verification-uct.md).
+        if s.viscous_form == ViscousForm::Laplacian {
+            config.viscous_form = ViscousForm::Laplacian;
+            config.pressure.gradient = PressureGradient::MinimumPressure;
+        }
+        // Slow creep: the last solve's velocities are the better start (docs/performance.md).
+        config.viscous_warm_start = true;
+        config.viscosity = mps::simulation::ViscosityScheme::Implicit(mps::solve::SolverSettings {
+            relative_tolerance: 1e-8,
+            max_iterations: 20_000,
+            preconditioner: s.viscosity_preconditioner,
+        });
+    })
+    .map_err(|e| UctError::Setup(e.to_string()))?;
     Ok((sim, s.nominal_area_m2()))
 }
 
@@ -343,9 +383,9 @@ fn run_in<const D: usize>(
     let (mut visc_sum, mut visc_max, mut ppe_sum, mut ppe_max) = (0usize, 0usize, 0usize, 0usize);
     let dt = s.strain_per_step / s.strain_rate_per_s;
     let stop = loop {
-        let strain_now = (s.height_m - sim.bodies[TOP as usize].centre_m[D - 1]) / s.height_m;
+        let strain_now = (s.height_m - sim.bodies[TOP].centre_m[D - 1]) / s.height_m;
         // The mean speed over the step, so that the platen's travel follows the ramp exactly.
-        sim.bodies[TOP as usize].velocity_m_per_s[D - 1] = -speed_at(sim.time_s() + 0.5 * dt);
+        sim.bodies[TOP].velocity_m_per_s[D - 1] = -speed_at(sim.time_s() + 0.5 * dt);
         let report = sim.step(dt).map_err(|source| UctError::BlewUp {
             strain_percent: 100.0 * strain_now,
             source,
@@ -355,9 +395,9 @@ fn run_in<const D: usize>(
         visc_max = visc_max.max(v);
         ppe_sum += report.pressure.iterations;
         ppe_max = ppe_max.max(report.pressure.iterations);
-        let strain = (s.height_m - sim.bodies[TOP as usize].centre_m[D - 1]) / s.height_m;
+        let strain = (s.height_m - sim.bodies[TOP].centre_m[D - 1]) / s.height_m;
         let area = area0 / (1.0 - strain);
-        let axial = |b: u16| sim.bodies[b as usize].force_n()[D - 1];
+        let axial = |b: usize| sim.bodies[b].force_n()[D - 1];
         let stress = axial(TOP) / area;
         let bottom = -axial(BOTTOM) / area;
         curve.push(CurvePoint {

@@ -11,7 +11,7 @@ mod setup;
 mod tally;
 
 pub use numerics::configure;
-pub use setup::{apply_stage, build, preflight};
+pub use setup::{apply_stage, build, build_with, preflight};
 
 use crate::model::{Case, Scheme};
 use crate::pictures;

@@ -130,6 +130,16 @@ fn plan<const D: usize>(case: &Case) -> Result<Plan<D>, RunError> {
 
 /// Builds the engine simulation of a case (dimension `D` must match the case).
 pub fn build<const D: usize>(case: &Case) -> Result<Simulation<D>, RunError> {
+    build_with(case, |_| {})
+}
+
+/// [`build`], with `adjust` given the engine's settings last, before the simulation is made
+/// of them: for a harness with solver settings of its own that no case file sets (the
+/// compression test's warm-started, tighter viscous solve).
+pub fn build_with<const D: usize>(
+    case: &Case,
+    adjust: impl FnOnce(&mut Config<D>),
+) -> Result<Simulation<D>, RunError> {
     let Plan {
         domain,
         kernel,
@@ -160,6 +170,7 @@ pub fn build<const D: usize>(case: &Case) -> Result<Simulation<D>, RunError> {
     config.min_time_step_s = case.min_time_step_s;
     config.first_time_step_s = case.first_time_step_s;
     super::numerics::configure(n, case.spacing_m, &mut config);
+    adjust(&mut config);
     let materials = case
         .materials
         .iter()
