@@ -347,7 +347,7 @@ fn rotating_jet_cut_radius_matches_the_estimate() {
 /// The momentum-equivalent jet of `[reduction]` (4 times wider and slower, same ρQv) against
 /// the real jet, on the slab at 600 rpm: the cut radius within 10 % (issue 6).
 #[test]
-#[ignore = "fails: the jet 4 times wider and slower cuts 0.073 m against the real jet's 0.099 m (-26 %), and it gives up 89 % of its volume, blocked by the ground; 3 minutes; see docs/verification-jet.md"]
+#[ignore = "fails: the jet 4 times wider and slower cuts 0.0255 m (area-equivalent) against the real jet's 0.0427 m (-40 %; by the farthest particles 0.073 against 0.099 m, -26 %), and it gives up 89 % of its volume, blocked by the ground; 1 minute; see docs/verification-jet.md"]
 fn reduced_jet_cuts_as_deep_as_the_real_one() {
     let run_with = |jet_factor: f64| {
         let mut c = case("jet-cutting-2d");
