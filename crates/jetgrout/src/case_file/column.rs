@@ -226,10 +226,12 @@ pub(super) fn check_jets_cut(
             sp.speed_m_per_s,
         ))
     });
+    // A staged body's nozzles spray the stages' jets; only an unstaged rod's use their own.
+    let staged = stages.iter().any(|st| st.body == col.body);
     let own_jets = nozzles
         .iter()
         .enumerate()
-        .filter(|(_, n)| n.body == Some(col.body))
+        .filter(|(_, n)| !staged && n.body == Some(col.body))
         .map(|(j, n)| (format!("nozzle[{j}].pressure"), n.material, n.speed_m_per_s));
     for (key, material, speed) in stage_jets.chain(own_jets) {
         let m = &materials[material];

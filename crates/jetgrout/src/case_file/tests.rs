@@ -389,6 +389,14 @@ fn bad_grouting_input_names_the_field() {
         e.contains("stage[1].pressure") && e.contains("cannot cut the ground"),
         "{e}"
     );
+    // A nozzle with its own jet (no stage drives its body), too weak for the ground.
+    let slab = crate::cases::find("jet-cutting-2d").unwrap();
+    assert!(slab.contains("pressure = \"18 MPa\""));
+    let e = error_of(&slab.replace("pressure = \"18 MPa\"", "pressure = \"20 kPa\""));
+    assert!(
+        e.contains("nozzle[0].pressure") && e.contains("cannot cut the ground"),
+        "{e}"
+    );
     let zero = BORE_AND_LIFT.replace("flow = 0.5", "flow = 0");
     let e = error_of(&grouting(&zero, "plane = \"vertical\""));
     assert!(e.contains("stage[1].flow") && e.contains("positive"), "{e}");
