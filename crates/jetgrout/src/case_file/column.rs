@@ -5,8 +5,8 @@ use super::checker::Checker;
 use super::material::material_index;
 use super::raw::RawColumn;
 use crate::model::{
-    BodySpec, ColumnSpec, MaterialSpec, NozzleSpec, Plane, Region, RegionKind, RegionShape,
-    StageSpec,
+    BodySpec, ColumnSpec, MaterialSpec, NozzleSpec, Plane, Region, RegionKind, RegionShape, RodJet,
+    StageSpec, rod_jets,
 };
 use crate::units::Dimension;
 use toml::Spanned;
@@ -196,9 +196,9 @@ pub(super) fn check_grouting_zone(
     Ok(())
 }
 
-/// Every jet on the rod must be able to cut the ground: its dynamic pressure ½ρu0² (Eq. 1)
-/// above the ground's yield value, where the estimate's reach (the distance at which the
-/// decaying jet's ½ρu² falls to τy) is zero.
+/// Every jet on the rod ([`rod_jets`], as the reduced jets are checked) must be able to cut
+/// the ground: its dynamic pressure ½ρu0² (Eq. 1) above the ground's yield value, where the
+/// estimate's reach (the distance at which the decaying jet's ½ρu² falls to τy) is zero.
 pub(super) fn check_jets_cut(
     c: &Checker,
     col: &ColumnSpec,
@@ -214,26 +214,12 @@ pub(super) fn check_jets_cut(
     else {
         return Ok(());
     };
-    let stage_jets = stages
-        .iter()
-        .enumerate()
-        .filter(|(_, st)| st.body == col.body);
-    let stage_jets = stage_jets.filter_map(|(k, st)| {
-        let sp = st.spray.as_ref()?;
-        Some((
-            format!("stage[{k}].pressure"),
-            sp.material,
-            sp.speed_m_per_s,
-        ))
-    });
-    // A staged body's nozzles spray the stages' jets; only an unstaged rod's use their own.
-    let staged = stages.iter().any(|st| st.body == col.body);
-    let own_jets = nozzles
-        .iter()
-        .enumerate()
-        .filter(|(_, n)| !staged && n.body == Some(col.body))
-        .map(|(j, n)| (format!("nozzle[{j}].pressure"), n.material, n.speed_m_per_s));
-    for (key, material, speed) in stage_jets.chain(own_jets) {
+    for RodJet {
+        key,
+        material,
+        speed_m_per_s: speed,
+    } in rod_jets(stages, nozzles, col.body)
+    {
         let m = &materials[material];
         let dynamic = 0.5 * m.density_kg_per_m3 * speed * speed;
         if dynamic <= tau {

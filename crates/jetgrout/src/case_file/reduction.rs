@@ -3,7 +3,7 @@
 use super::CaseError;
 use super::checker::Checker;
 use super::raw::RawReduction;
-use crate::model::{Case, Reduction};
+use crate::model::{Case, Reduction, rod_jets};
 use crate::reduction::MIN_DYNAMIC_PRESSURE_OVER_YIELD;
 use mps::Rheology;
 use toml::Spanned;
@@ -38,7 +38,9 @@ pub(super) fn read_reduction(
     else {
         return Ok(());
     };
-    let jets: Vec<(usize, f64)> = crate::soilcrete::rod_jets(case, col.body).collect();
+    let jets: Vec<(usize, f64)> = rod_jets(&case.stages, &case.nozzles, col.body)
+        .map(|j| (j.material, j.speed_m_per_s))
+        .collect();
     let span = r.get_ref().jet.as_ref().map_or(r.span(), |j| j.span());
     for (material, speed) in jets {
         let m = &case.materials[material];

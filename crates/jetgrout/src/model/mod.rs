@@ -7,7 +7,7 @@ mod region;
 mod scheme;
 
 pub use column::{ColumnSpec, Plane};
-pub use process::{BodySpec, NozzleSpec, SpraySpec, StageSpec};
+pub use process::{BodySpec, NozzleSpec, RodJet, SpraySpec, StageSpec, rod_jets};
 pub use region::{Region, RegionKind, RegionShape};
 pub use scheme::Scheme;
 

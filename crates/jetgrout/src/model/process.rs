@@ -53,3 +53,40 @@ pub struct NozzleSpec {
     /// Index into [`Case::bodies`](super::Case::bodies) of the body it is mounted on.
     pub body: Option<usize>,
 }
+
+/// One jet a rod sprays: the key of the case file that sets it, its material and speed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RodJet {
+    /// `stage[k].pressure` or `nozzle[j].pressure`.
+    pub key: String,
+    /// Index into [`Case::materials`](super::Case::materials).
+    pub material: usize,
+    pub speed_m_per_s: f64,
+}
+
+/// The jets a rod sprays: those of the spraying stages and those the nozzles mounted on
+/// `body` have of their own.
+pub fn rod_jets<'a>(
+    stages: &'a [StageSpec],
+    nozzles: &'a [NozzleSpec],
+    body: usize,
+) -> impl Iterator<Item = RodJet> + 'a {
+    let staged = stages.iter().enumerate().filter_map(|(k, st)| {
+        let sp = st.spray.as_ref()?;
+        Some(RodJet {
+            key: format!("stage[{k}].pressure"),
+            material: sp.material,
+            speed_m_per_s: sp.speed_m_per_s,
+        })
+    });
+    let own = nozzles
+        .iter()
+        .enumerate()
+        .filter(move |(_, n)| n.body == Some(body))
+        .map(|(j, n)| RodJet {
+            key: format!("nozzle[{j}].pressure"),
+            material: n.material,
+            speed_m_per_s: n.speed_m_per_s,
+        });
+    staged.chain(own)
+}

@@ -96,8 +96,9 @@ pub fn estimate(case: &Case) -> Option<Estimate> {
         .filter(|n| n.body == Some(spec.body))
         .map(|n| n.diameter_m)
         .fold(0.0, f64::max);
-    let (material, speed) = rod_jets(case, spec.body)
-        .filter(|(m, _)| spec.grout.contains(m))
+    let (material, speed) = crate::model::rod_jets(&case.stages, &case.nozzles, spec.body)
+        .filter(|j| spec.grout.contains(&j.material))
+        .map(|j| (j.material, j.speed_m_per_s))
         .max_by(|a, b| a.1.total_cmp(&b.1))?;
     // The estimate is of the real jet, whatever the model reduces (crate::reduction).
     let (diameter_m, speed) = match &case.reduction {
@@ -114,22 +115,6 @@ pub fn estimate(case: &Case) -> Option<Estimate> {
         reach_m: reach,
         column_diameter_m: 2.0 * spec.rod_radius_m + 2.0 * reach,
     })
-}
-
-/// The jets a rod sprays, as (material, speed): those of the spraying stages and those the
-/// nozzles mounted on `body` have of their own.
-pub fn rod_jets(case: &Case, body: usize) -> impl Iterator<Item = (usize, f64)> + '_ {
-    let stages = case
-        .stages
-        .iter()
-        .filter_map(|st| st.spray.as_ref())
-        .map(|sp| (sp.material, sp.speed_m_per_s));
-    let nozzles = case
-        .nozzles
-        .iter()
-        .filter(move |n| n.body == Some(body))
-        .map(|n| (n.material, n.speed_m_per_s));
-    stages.chain(nozzles)
 }
 
 /// The slice with the largest diameter.
