@@ -336,7 +336,7 @@ rod_radius = "20 mm"
         let sim = build::<3>(&case).expect("builds");
         let tracker = Tracker::new(case.column.clone().unwrap(), &sim);
         let field = tracker.field(&sim);
-        let flags = field.soilcrete.clone();
+        let flags = &field.soilcrete;
         let column = tracker.measure(&sim, &field);
         assert!((column.column_diameter_m - 0.2).abs() < 0.021, "{column:?}");
         assert!((column.column_height_m - 0.2).abs() < 1e-9, "{column:?}");
@@ -344,7 +344,7 @@ rod_radius = "20 mm"
         assert!((column.depth_of_largest_m - 0.2).abs() <= 0.1 + 1e-9);
         let dir = std::env::temp_dir().join(format!("jetgrout-pictures-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
-        let written = write(&dir, &sim, &tracker, &flags, &column).expect("pictures");
+        let written = write(&dir, &sim, &tracker, flags, &column).expect("pictures");
         let names: Vec<String> = written
             .iter()
             .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
@@ -427,9 +427,9 @@ plane = "vertical"
         let sim = build::<2>(&case).expect("builds");
         let tracker = Tracker::new(case.column.clone().unwrap(), &sim);
         let field = tracker.field(&sim);
-        let flags = field.soilcrete.clone();
+        let flags = &field.soilcrete;
         let z = 0.21;
-        let [ground, soilcrete, _, rod] = revolved(&sim, &flags, 0, 0.0, z);
+        let [ground, soilcrete, _, rod] = revolved(&sim, flags, 0, 0.0, z);
         assert!(!soilcrete.is_empty() && !rod.is_empty());
         let l0 = 0.02;
         let p = &sim.particles;
@@ -437,7 +437,7 @@ plane = "vertical"
         // Every particle of the row is swept over half a circle, about l0 between points.
         for (points, class_) in [(&soilcrete, 1), (&ground, 0), (&rod, 3)] {
             let expected: usize = (0..p.len())
-                .filter(|&i| row(i) && super::class(&sim, &flags, 0, i) == class_)
+                .filter(|&i| row(i) && super::class(&sim, flags, 0, i) == class_)
                 .filter(|&i| p.kind[i] == Kind::Fluid || p.body[i] != NO_BODY)
                 .map(|i| ((PI * p.position[i][0].abs() / l0).round() as usize).max(1))
                 .sum();
@@ -458,7 +458,7 @@ plane = "vertical"
         let column = tracker.measure(&sim, &field);
         let dir = std::env::temp_dir().join(format!("jetgrout-section-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
-        let written = write(&dir, &sim, &tracker, &flags, &column).expect("pictures");
+        let written = write(&dir, &sim, &tracker, flags, &column).expect("pictures");
         assert!(dir.join("top_view.png").is_file(), "{written:?}");
         std::fs::remove_dir_all(&dir).ok();
     }

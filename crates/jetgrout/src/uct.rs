@@ -226,9 +226,10 @@ fn case_of<const D: usize>(soil: &Rheology, s: &UctSettings) -> Case {
     let r = 0.5 * s.diameter_m;
     let h = s.height_m;
     // The engine's defaults for what a case sets and the test does not (gravity, Courant
-    // number, the smallest step), and its kernel for the platens' thickness.
+    // number, the smallest step); the platens are as thick as the scheme's kernel reaches.
     let defaults = Config::<D>::new(Domain::new(Vect::zeros(), Vect::zeros()), l0);
-    let thickness = geometry::wall_thickness(defaults.kernel.re_max(), l0);
+    let numerics = Scheme::CreepingFlow.numerics();
+    let thickness = geometry::wall_thickness(crate::run::kernel::<D>(&numerics, l0).re_max(), l0);
     // The platens reach a radius beyond the specimen for the barrelling of large strains.
     let reach = 1.6 * r + 2.0 * l0;
     // The lattice points lie at (k + 1/2) l0; an axis through one of them puts particle
@@ -297,7 +298,7 @@ fn case_of<const D: usize>(soil: &Rheology, s: &UctSettings) -> Case {
         courant: defaults.courant,
         scheme: Scheme::CreepingFlow,
         numerics_overrides: Vec::new(),
-        numerics: Scheme::CreepingFlow.numerics(),
+        numerics,
         vtk_every_s: None,
         csv_every_s: None,
         materials: vec![

@@ -10,7 +10,7 @@ pub mod report;
 mod setup;
 mod tally;
 
-pub use numerics::configure;
+pub use numerics::{configure, kernel};
 pub use setup::{apply_stage, build, build_with, preflight};
 
 use crate::model::{Case, Scheme};
