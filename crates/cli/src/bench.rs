@@ -81,7 +81,7 @@ pub fn run(quick: bool, json: bool, multigrid: bool) -> Result<(), String> {
         let text = cases::find(name).ok_or_else(|| format!("no embedded case {name}"))?;
         let mut case = Case::from_toml(text, name).map_err(|e| e.to_string())?;
         case.spacing_m = spacing;
-        case.numerics.ppe_multigrid = multigrid;
+        case.numerics.ppe_preconditioner = Preconditioner::multigrid_if(multigrid);
         case.end_time_s = if quick { end / 10.0 } else { end };
         case.vtk_every_s = Some(case.end_time_s * 2.0);
         let opts = RunOptions {

@@ -229,7 +229,7 @@ fn case_of<const D: usize>(soil: &Rheology, s: &UctSettings) -> Case {
     // number, the smallest step); the platens are as thick as the scheme's kernel reaches.
     let defaults = Config::<D>::new(Domain::new(Vect::zeros(), Vect::zeros()), l0);
     let numerics = Scheme::CreepingFlow.numerics();
-    let thickness = geometry::wall_thickness(crate::run::kernel::<D>(&numerics, l0).re_max(), l0);
+    let thickness = geometry::wall_thickness(numerics.kernel(D, l0).re_max(), l0);
     // The platens reach a radius beyond the specimen for the barrelling of large strains.
     let reach = 1.6 * r + 2.0 * l0;
     // The lattice points lie at (k + 1/2) l0; an axis through one of them puts particle

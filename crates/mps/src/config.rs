@@ -1,16 +1,17 @@
 //! The settings of a run: the numerical and physical choices a [`Simulation`] is built from,
-//! with the engine's defaults ([`Config::new`]).
+//! made from a [`Numerics`] ([`Config::from_numerics`]), whose defaults are the engine's.
 //!
 //! [`Simulation`]: crate::Simulation
 
 use crate::domain::Domain;
 use crate::kernel::Kernel;
 use crate::rheology::ShearRateInvariant;
+use crate::settings::{Numerics, PressureScheme, SourceTerm};
 use crate::solve::SolverSettings;
 use crate::terms::Correction;
 use crate::terms::collision::Collision;
 use crate::terms::free_surface::FreeSurface;
-use crate::terms::pressure::PressureSettings;
+use crate::terms::pressure::{PpeSource, PressureSettings};
 use crate::terms::repulsion::PairRepulsion;
 use crate::terms::shifting::Shifting;
 use crate::terms::viscosity::ViscousForm;
@@ -78,36 +79,94 @@ pub enum ViscosityScheme {
 }
 
 impl<const D: usize> Config<D> {
-    /// Defaults for spacing `l0` in `domain`: re = 2.1 l0 (number density, gradient) and
-    /// 3.1 l0 (Laplacian), as in MPS-Basic; C = 0.2; collision at 0.5 l0 with e = 0.2.
+    /// The engine's defaults ([`Numerics::default`]) for spacing `l0` in `domain`.
     pub fn new(domain: Domain<D>, spacing_m: f64) -> Self {
+        Self::from_numerics(domain, spacing_m, &Numerics::default())
+    }
+
+    /// The terms of a step as `n` sets them, for spacing `l0` in `domain`; the time step
+    /// (C = 0.2, Δt ≤ 1 ms, a step under 1 ns is a blow-up) and gravity (−9.81 m/s² on the
+    /// last axis) are not numerics and are set on the result.
+    pub fn from_numerics(domain: Domain<D>, spacing_m: f64, n: &Numerics) -> Self {
         let mut gravity = Vect::<D>::zeros();
         gravity[D - 1] = -9.81;
         Self {
             domain,
-            kernel: Kernel::new(D, spacing_m, 2.1, 3.1),
+            kernel: n.kernel(D, spacing_m),
             gravity_m_per_s2: gravity,
             courant: 0.2,
             max_time_step_s: 1e-3,
             min_time_step_s: 1e-9,
             first_time_step_s: None,
-            pressure: PressureSettings::default(),
-            collision: Some(Collision::default()),
-            pair_repulsion: None,
-            shifting: None,
-            free_surface: FreeSurface::default(),
-            neighbour_skin_ratio: 0.3,
-            reorder_every: 25,
-            max_velocity_m_per_s: 500.0,
+            pressure: n.pressure(),
+            collision: n.collision.then_some(Collision {
+                distance_ratio: n.collision_distance,
+                restitution: n.restitution,
+            }),
+            pair_repulsion: (n.pair_repulsion > 0.0).then_some(PairRepulsion {
+                coefficient: n.pair_repulsion,
+            }),
+            shifting: (n.shifting > 0.0).then_some(Shifting {
+                coefficient: n.shifting,
+            }),
+            free_surface: n.free_surface(),
+            neighbour_skin_ratio: n.neighbour_skin,
+            reorder_every: n.reorder_every,
+            max_velocity_m_per_s: n.max_velocity_m_per_s,
             viscosity: ViscosityScheme::Auto(SolverSettings {
                 relative_tolerance: 1e-8,
                 max_iterations: 5000,
-                preconditioner: Default::default(),
+                preconditioner: n.viscosity_preconditioner,
             }),
-            viscous_form: ViscousForm::default(),
+            viscous_form: n.viscous_form,
             viscous_warm_start: false,
             shear_rate_invariant: ShearRateInvariant::default(),
-            smagorinsky: None,
+            smagorinsky: (n.smagorinsky > 0.0).then_some(n.smagorinsky),
+        }
+    }
+}
+
+impl Numerics {
+    /// The kernels: re of the number density and gradient, and of the Laplacian.
+    pub fn kernel(&self, dimension: usize, spacing_m: f64) -> Kernel {
+        Kernel::new(
+            dimension,
+            spacing_m,
+            self.re_number_density,
+            self.re_laplacian,
+        )
+    }
+
+    /// The settings of the pressure solve.
+    pub fn pressure(&self) -> PressureSettings {
+        PressureSettings {
+            gradient: self.pressure_gradient,
+            wall_pressure: self.wall_pressure,
+            source: match self.ppe_source {
+                SourceTerm::Mixed => PpeSource::Mixed {
+                    blend: self.source_blend,
+                },
+                SourceTerm::NumberDensity => PpeSource::NumberDensity {
+                    relaxation: self.density_relaxation,
+                },
+            },
+            compressibility_per_pa: self.compressibility_per_pa,
+            solver: SolverSettings {
+                relative_tolerance: self.ppe_tolerance,
+                max_iterations: self.ppe_max_iterations,
+                preconditioner: self.ppe_preconditioner,
+            },
+            clamp_negative: self.clamp_negative_pressure,
+            max_density_error: self.max_density_error,
+            incremental: self.pressure_scheme == PressureScheme::Incremental,
+        }
+    }
+
+    /// The free-surface criteria.
+    pub fn free_surface(&self) -> FreeSurface {
+        FreeSurface {
+            number_density_ratio: self.surface_number_density_ratio,
+            neighbour_ratio: self.surface_neighbour_ratio,
         }
     }
 }

@@ -16,7 +16,8 @@
 //!
 //! Around them the step lets the nozzles emit, moves the bodies and what they carry, removes
 //! the fluid that left through an outlet or out of the domain, and checks for a blow-up
-//! ([`guard`]). The settings of a run are a [`Config`] ([`config`]).
+//! ([`guard`]). The settings of a run are a [`Config`] ([`config`]), made from one [`Numerics`]
+//! ([`settings`]), of which the named [`Scheme`]s are presets.
 //!
 //! Conventions: SI units throughout; the last axis is vertical (y in 2D, z in 3D).
 
@@ -34,6 +35,7 @@ pub mod neighbours;
 pub mod operators;
 pub mod particles;
 pub mod rheology;
+pub mod settings;
 pub mod simulation;
 pub mod solve;
 pub mod terms;
@@ -47,5 +49,6 @@ pub use kernel::Kernel;
 pub use material::Material;
 pub use particles::{Kind, Particles};
 pub use rheology::{Rheology, RheologyError, ShearRateInvariant};
+pub use settings::{Numerics, Scheme};
 pub use simulation::{Simulation, State, StepReport};
 pub use vector::Vect;

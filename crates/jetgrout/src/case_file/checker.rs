@@ -50,30 +50,6 @@ impl Checker<'_> {
         }
     }
 
-    /// A setting spelled as one of two words: `false` for `words.0`, `true` for `words.1`.
-    pub(super) fn either(
-        &self,
-        key: &str,
-        value: &Option<Spanned<String>>,
-        words: (&str, &str),
-        default: bool,
-        what: &str,
-    ) -> Result<bool, CaseError> {
-        let Some(v) = value else { return Ok(default) };
-        match v.get_ref().as_str() {
-            w if w == words.0 => Ok(false),
-            w if w == words.1 => Ok(true),
-            other => self.err(
-                key,
-                v.span(),
-                format!(
-                    "\"{other}\" is not {what} (use \"{}\" or \"{}\")",
-                    words.0, words.1
-                ),
-            ),
-        }
-    }
-
     pub(super) fn opt(
         &self,
         key: &str,

@@ -117,8 +117,11 @@ impl Case {
         process::check_motion(&c, &raw.stages, &stages)?;
         check_fluids(&c, &raw, &regions, &nozzles, &materials)?;
         // The scheme follows from the materials, so the numerics are read once they are.
-        let scheme = settings::read_scheme(&c, &raw.numerics, &materials)?;
-        let numerics = settings::read_numerics(&c, &raw.numerics, scheme)?;
+        let settings::ReadNumerics {
+            scheme,
+            numerics,
+            overrides,
+        } = settings::read_numerics(&c, &raw.numerics, &materials)?;
         let mut case = Case {
             name: raw.name.clone().unwrap_or_else(|| source_name.to_string()),
             description: raw.description.clone().unwrap_or_default(),
@@ -134,7 +137,7 @@ impl Case {
             first_time_step_s,
             courant,
             scheme,
-            numerics_overrides: settings::numerics_overrides(text),
+            numerics_overrides: overrides,
             numerics,
             vtk_every_s,
             csv_every_s,

@@ -19,8 +19,9 @@ pub(super) struct RawCase {
     pub(super) domain: RawDomain,
     #[serde(default)]
     pub(super) time: RawTime,
+    /// Read key by key into [`mps::Numerics`] over a scheme's values (`settings`).
     #[serde(default)]
-    pub(super) numerics: RawNumerics,
+    pub(super) numerics: BTreeMap<String, Spanned<toml::Value>>,
     #[serde(default)]
     pub(super) output: RawOutput,
     #[serde(default)]
@@ -72,39 +73,6 @@ pub(super) struct RawTime {
     pub(super) min_step: Option<Q>,
     pub(super) first_step: Option<Q>,
     pub(super) courant: Option<Q>,
-}
-
-#[derive(Deserialize, Debug, Default)]
-#[serde(deny_unknown_fields)]
-pub(super) struct RawNumerics {
-    pub(super) scheme: Option<Spanned<String>>,
-    pub(super) re_number_density: Option<Q>,
-    pub(super) re_laplacian: Option<Q>,
-    pub(super) ppe_source: Option<Spanned<String>>,
-    pub(super) source_blend: Option<Q>,
-    pub(super) density_relaxation: Option<Q>,
-    pub(super) max_density_error: Option<Q>,
-    pub(super) compressibility: Option<Q>,
-    pub(super) ppe_tolerance: Option<Q>,
-    pub(super) ppe_max_iterations: Option<Spanned<u32>>,
-    pub(super) ppe_preconditioner: Option<Spanned<String>>,
-    pub(super) viscosity_preconditioner: Option<Spanned<String>>,
-    pub(super) clamp_negative_pressure: Option<bool>,
-    pub(super) pressure_gradient: Option<Spanned<String>>,
-    pub(super) wall_pressure: Option<Spanned<String>>,
-    pub(super) pressure_scheme: Option<Spanned<String>>,
-    pub(super) viscous_form: Option<Spanned<String>>,
-    pub(super) smagorinsky: Option<Q>,
-    pub(super) shifting: Option<Q>,
-    pub(super) pair_repulsion: Option<Q>,
-    pub(super) collision: Option<bool>,
-    pub(super) collision_distance: Option<Q>,
-    pub(super) restitution: Option<Q>,
-    pub(super) surface_number_density_ratio: Option<Q>,
-    pub(super) surface_neighbour_ratio: Option<Q>,
-    pub(super) neighbour_skin: Option<Q>,
-    pub(super) reorder_every: Option<u32>,
-    pub(super) max_velocity: Option<Q>,
 }
 
 #[derive(Deserialize, Debug, Default)]

@@ -3,9 +3,11 @@
 
 use super::CaseError;
 use super::checker::Checker;
-use super::raw::{RawCase, RawNumerics, RawOutput, RawTime};
+use super::raw::{RawCase, RawOutput, RawTime};
 use crate::model::{MaterialSpec, Numerics, Scheme};
-use crate::units::Dimension;
+use crate::units::{Dimension, Quantity};
+use std::collections::BTreeMap;
+use toml::Spanned;
 
 /// The top-level keys and `[domain]`, in SI.
 pub(super) struct Domain {
@@ -127,264 +129,102 @@ pub(super) fn read_time(c: &Checker, t: &RawTime) -> Result<Steps, CaseError> {
     })
 }
 
-/// The scheme `[numerics] scheme` names, or the one the materials call for.
-pub(super) fn read_scheme(
-    c: &Checker,
-    n: &RawNumerics,
-    materials: &[MaterialSpec],
-) -> Result<Scheme, CaseError> {
-    let Some(name) = &n.scheme else {
-        return Ok(Scheme::for_materials(materials));
-    };
-    Scheme::from_name(name.get_ref()).map_or_else(
-        || {
-            c.err(
-                "numerics.scheme",
-                name.span(),
-                format!(
-                    "\"{}\" is not a scheme (use one of: {})",
-                    name.get_ref(),
-                    Scheme::NAMES.join(", ")
-                ),
-            )
-        },
-        Ok,
-    )
+/// The `[numerics]` keys that carry units, with their dimensions; every other key is a plain
+/// number, a word or a switch, read by serde as the engine's [`Numerics`] declares it.
+const QUANTITY_KEYS: [(&str, Dimension); 2] = [
+    ("compressibility", Dimension::Compressibility),
+    ("max_velocity", Dimension::Velocity),
+];
+
+/// `[numerics]` as read: the scheme, its values with the case's keys over them, and those
+/// keys (in alphabetical order).
+pub(super) struct ReadNumerics {
+    pub(super) scheme: Scheme,
+    pub(super) numerics: Numerics,
+    pub(super) overrides: Vec<String>,
 }
 
-/// The `[numerics]` keys a case sets beside `scheme`, in the file's order.
-pub(super) fn numerics_overrides(source: &str) -> Vec<String> {
-    let table: toml::Table = toml::from_str(source).unwrap_or_default();
-    table
-        .get("numerics")
-        .and_then(|n| n.as_table())
-        .map(|t| t.keys().filter(|k| *k != "scheme").cloned().collect())
-        .unwrap_or_default()
-}
-
-/// Reads `[numerics]`, each key checked against its range, defaults from `scheme`.
+/// Reads `[numerics]`: the scheme it names (or the one the materials call for), then each
+/// other key deserialised into the engine's [`Numerics`] over the scheme's values and
+/// checked against the engine's ranges.
 pub(super) fn read_numerics(
     c: &Checker,
-    n: &RawNumerics,
-    scheme: Scheme,
-) -> Result<Numerics, CaseError> {
-    let d = scheme.numerics();
-    let re_number_density = c.opt(
-        "numerics.re_number_density",
-        &n.re_number_density,
-        Dimension::Dimensionless,
-        d.re_number_density,
-        1.5,
-        5.0,
-    )?;
-    let numerics = Numerics {
-        re_number_density,
-        re_laplacian: c.opt(
-            "numerics.re_laplacian",
-            &n.re_laplacian,
-            Dimension::Dimensionless,
-            d.re_laplacian,
-            1.5,
-            6.0,
-        )?,
-        number_density_source: c.either(
-            "numerics.ppe_source",
-            &n.ppe_source,
-            ("mixed", "number-density"),
-            d.number_density_source,
-            "a PPE source",
-        )?,
-        source_blend: c.opt(
-            "numerics.source_blend",
-            &n.source_blend,
-            Dimension::Dimensionless,
-            d.source_blend,
-            0.0,
-            1.0,
-        )?,
-        density_relaxation: c.opt(
-            "numerics.density_relaxation",
-            &n.density_relaxation,
-            Dimension::Dimensionless,
-            d.density_relaxation,
-            1e-3,
-            1.0,
-        )?,
-        max_density_error: c.opt(
-            "numerics.max_density_error",
-            &n.max_density_error,
-            Dimension::Dimensionless,
-            d.max_density_error,
-            1e-6,
-            1e6,
-        )?,
-        compressibility_per_pa: c.opt(
-            "numerics.compressibility",
-            &n.compressibility,
-            Dimension::Compressibility,
-            d.compressibility_per_pa,
-            0.0,
-            1e-3,
-        )?,
-        ppe_tolerance: c.opt(
-            "numerics.ppe_tolerance",
-            &n.ppe_tolerance,
-            Dimension::Dimensionless,
-            d.ppe_tolerance,
-            1e-14,
-            0.1,
-        )?,
-        ppe_max_iterations: match &n.ppe_max_iterations {
-            Some(v) if *v.get_ref() == 0 => {
+    raw: &BTreeMap<String, Spanned<toml::Value>>,
+    materials: &[MaterialSpec],
+) -> Result<ReadNumerics, CaseError> {
+    let scheme = match raw.get("scheme") {
+        None => Scheme::for_rheologies(materials.iter().map(|m| &m.rheology)),
+        Some(v) => match v.get_ref().as_str().and_then(Scheme::from_name) {
+            Some(s) => s,
+            None => {
+                let names: Vec<&str> = Scheme::ALL.iter().map(|s| s.name()).collect();
                 return c.err(
-                    "numerics.ppe_max_iterations",
+                    "numerics.scheme",
                     v.span(),
-                    "must be at least 1",
+                    format!(
+                        "{} is not a scheme (use one of: {})",
+                        v.get_ref(),
+                        names.join(", ")
+                    ),
                 );
             }
-            Some(v) => *v.get_ref() as usize,
-            None => d.ppe_max_iterations,
         },
-        ppe_multigrid: c.either(
-            "numerics.ppe_preconditioner",
-            &n.ppe_preconditioner,
-            ("jacobi", "multigrid"),
-            d.ppe_multigrid,
-            "a preconditioner",
-        )?,
-        viscosity_multigrid: c.either(
-            "numerics.viscosity_preconditioner",
-            &n.viscosity_preconditioner,
-            ("jacobi", "multigrid"),
-            d.viscosity_multigrid,
-            "a preconditioner",
-        )?,
-        clamp_negative_pressure: n
-            .clamp_negative_pressure
-            .unwrap_or(d.clamp_negative_pressure),
-        corrected_gradient: c.either(
-            "numerics.pressure_gradient",
-            &n.pressure_gradient,
-            ("minimum", "corrected"),
-            d.corrected_gradient,
-            "a pressure gradient",
-        )?,
-        extrapolated_wall_pressure: c.either(
-            "numerics.wall_pressure",
-            &n.wall_pressure,
-            ("solved", "extrapolated"),
-            d.extrapolated_wall_pressure,
-            "a wall pressure",
-        )?,
-        incremental_pressure: c.either(
-            "numerics.pressure_scheme",
-            &n.pressure_scheme,
-            ("projection", "incremental"),
-            d.incremental_pressure,
-            "a pressure scheme",
-        )?,
-        stress_viscosity: c.either(
-            "numerics.viscous_form",
-            &n.viscous_form,
-            ("laplacian", "stress"),
-            d.stress_viscosity,
-            "a viscous form",
-        )?,
-        smagorinsky: c.opt(
-            "numerics.smagorinsky",
-            &n.smagorinsky,
-            Dimension::Dimensionless,
-            d.smagorinsky,
-            0.0,
-            0.5,
-        )?,
-        shifting: c.opt(
-            "numerics.shifting",
-            &n.shifting,
-            Dimension::Dimensionless,
-            d.shifting,
-            0.0,
-            0.1,
-        )?,
-        pair_repulsion: c.opt(
-            "numerics.pair_repulsion",
-            &n.pair_repulsion,
-            Dimension::Dimensionless,
-            d.pair_repulsion,
-            0.0,
-            1.0,
-        )?,
-        collision: n.collision.unwrap_or(d.collision),
-        collision_distance: c.opt(
-            "numerics.collision_distance",
-            &n.collision_distance,
-            Dimension::Dimensionless,
-            d.collision_distance,
-            0.0,
-            1.0,
-        )?,
-        restitution: c.opt(
-            "numerics.restitution",
-            &n.restitution,
-            Dimension::Dimensionless,
-            d.restitution,
-            0.0,
-            1.0,
-        )?,
-        surface_number_density_ratio: c.opt(
-            "numerics.surface_number_density_ratio",
-            &n.surface_number_density_ratio,
-            Dimension::Dimensionless,
-            d.surface_number_density_ratio,
-            0.5,
-            1.0,
-        )?,
-        surface_neighbour_ratio: c.opt(
-            "numerics.surface_neighbour_ratio",
-            &n.surface_neighbour_ratio,
-            Dimension::Dimensionless,
-            d.surface_neighbour_ratio,
-            0.0,
-            1.0,
-        )?,
-        neighbour_skin: c.opt(
-            "numerics.neighbour_skin",
-            &n.neighbour_skin,
-            Dimension::Dimensionless,
-            d.neighbour_skin,
-            0.0,
-            2.0,
-        )?,
-        reorder_every: n.reorder_every.map_or(d.reorder_every, u64::from),
-        max_velocity_m_per_s: c.opt(
-            "numerics.max_velocity",
-            &n.max_velocity,
-            Dimension::Velocity,
-            d.max_velocity_m_per_s,
-            1e-6,
-            1e5,
-        )?,
     };
+    let mut table = toml::Table::try_from(scheme.numerics()).expect("a scheme serialises");
+    let overrides: Vec<String> = raw.keys().filter(|k| *k != "scheme").cloned().collect();
+    for key in &overrides {
+        let spanned = &raw[key];
+        let mut value = spanned.get_ref().clone();
+        if let Some((_, dim)) = QUANTITY_KEYS.iter().find(|(k, _)| k == key) {
+            let q: Quantity = value
+                .clone()
+                .try_into()
+                .map_err(|e: toml::de::Error| invalid(c, key, spanned, e.message().to_string()))?;
+            value = toml::Value::Float(c.q(
+                &format!("numerics.{key}"),
+                &Spanned::new(spanned.span(), q),
+                *dim,
+            )?);
+        }
+        // Each key alone over the defaults, so that an error names the key it is about.
+        let alone = toml::Table::from_iter([(key.clone(), value.clone())]);
+        if let Err(e) = toml::Value::Table(alone).try_into::<Numerics>() {
+            return Err(invalid(c, key, spanned, e.message().to_string()));
+        }
+        table.insert(key.clone(), value);
+    }
+    let numerics: Numerics = toml::Value::Table(table)
+        .try_into()
+        .expect("every key was read alone");
+    let span_of = |key: &str| raw.get(key).map_or(0..0, |v| v.span());
+    if let Err(e) = numerics.check() {
+        return c.err(&format!("numerics.{}", e.key), span_of(e.key), e.message);
+    }
     // Each source has its own coefficient; the other one's would be silently inert.
-    let inert = if numerics.number_density_source {
-        n.source_blend
-            .as_ref()
-            .map(|q| ("numerics.source_blend", q, "\"mixed\""))
-    } else {
-        n.density_relaxation
-            .as_ref()
-            .map(|q| ("numerics.density_relaxation", q, "\"number-density\""))
-    };
-    if let Some((key, q, source)) = inert {
+    let inert = numerics.inert_source_key();
+    if raw.contains_key(inert) {
+        let source = match inert {
+            "source_blend" => "\"mixed\"",
+            _ => "\"number-density\"",
+        };
         return c.err(
-            key,
-            q.span(),
+            &format!("numerics.{inert}"),
+            span_of(inert),
             format!(
                 "applies to ppe_source = {source} only, and this case's PPE source is the other one"
             ),
         );
     }
-    Ok(numerics)
+    Ok(ReadNumerics {
+        scheme,
+        numerics,
+        overrides,
+    })
+}
+
+fn invalid(c: &Checker, key: &str, v: &Spanned<toml::Value>, message: String) -> CaseError {
+    c.err::<()>(&format!("numerics.{key}"), v.span(), message)
+        .unwrap_err()
 }
 
 /// Reads `[output]`: the VTK and CSV frame intervals (s).

@@ -233,10 +233,8 @@ fn bad_input_names_key_and_line() {
         "[numerics]\nwall_pressure = \"mirrored\"\n[domain]",
     ));
     assert!(
-        e.contains("numerics.wall_pressure")
-            && e.contains(
-                "\"mirrored\" is not a wall pressure (use \"solved\" or \"extrapolated\")"
-            ),
+        e.contains("case.toml:6: `numerics.wall_pressure`")
+            && e.contains("unknown variant `mirrored`, expected `solved` or `extrapolated`"),
         "{e}"
     );
     let e = error_of(&GOOD.replace("\"10 mm\"", "-0.01"));
@@ -557,13 +555,36 @@ fn the_scheme_follows_the_materials_and_keys_override_it() {
 
 #[test]
 fn the_preconditioners_are_read_and_a_wrong_one_is_named() {
+    use mps::solve::Preconditioner;
     let text = format!("{GOOD}[numerics]\nppe_preconditioner = \"multigrid\"\n");
     let c = Case::from_toml(&text, "c.toml").unwrap();
-    assert!(c.numerics.ppe_multigrid && !c.numerics.viscosity_multigrid);
+    assert_eq!(c.numerics.ppe_preconditioner, Preconditioner::Multigrid);
+    assert_eq!(c.numerics.viscosity_preconditioner, Preconditioner::Jacobi);
     assert_eq!(c.numerics_overrides, vec!["ppe_preconditioner".to_string()]);
     let e = error_of(&format!(
         "{GOOD}[numerics]\nviscosity_preconditioner = \"amg\"\n"
     ));
     assert!(e.contains("numerics.viscosity_preconditioner"), "{e}");
-    assert!(e.contains("\"jacobi\" or \"multigrid\""), "{e}");
+    assert!(e.contains("`jacobi` or `multigrid`"), "{e}");
+}
+
+/// `[numerics]` deserialises into the engine's settings: a key with units is converted, and
+/// an unknown key, a wrong type or a value out of range is named with its line.
+#[test]
+fn numerics_keys_are_read_into_the_engine_settings_and_bad_ones_named() {
+    let lines = GOOD.lines().count();
+    let text = format!("{GOOD}[numerics]\ncompressibility = \"2 1/GPa\"\nshifting = 0\n");
+    let c = Case::from_toml(&text, "c.toml").unwrap();
+    assert_eq!(c.numerics.compressibility_per_pa, 2e-9);
+    assert_eq!(c.numerics.shifting, 0.0);
+    let at = |key: &str, message: &str| {
+        let e = error_of(&format!("{GOOD}[numerics]\n{key}\n"));
+        let want = format!("case.toml:{}: `numerics.", lines + 2);
+        assert!(e.contains(&want) && e.contains(message), "{e}");
+    };
+    at("shiftng = 0.01", "unknown field `shiftng`");
+    at("collision = \"yes\"", "expected a boolean");
+    at("restitution = 2", "outside the allowed range [0, 1]");
+    at("restitution = nan", "outside the allowed range");
+    at("max_velocity = \"5 kg\"", "unknown unit");
 }

@@ -2,6 +2,8 @@
 
 use crate::model::{Case, MaterialSpec};
 use mps::Rheology;
+use mps::settings::PressureScheme;
+use mps::terms::pressure::PressureGradient;
 
 /// Above this yield parameter the guideline finds that soil does not keep its shape.
 pub const YIELD_PARAMETER_WARNING: f64 = 1e-3;
@@ -38,9 +40,9 @@ pub(super) fn surface_tension_warning(
         .materials
         .iter()
         .find(|m| m.surface_tension_n_per_m > 0.0 && set_in_file(&m.name))?;
-    let why = if case.numerics.incremental_pressure {
+    let why = if case.numerics.pressure_scheme == PressureScheme::Incremental {
         "the incremental pressure scheme does not apply it"
-    } else if !case.numerics.corrected_gradient {
+    } else if case.numerics.pressure_gradient != PressureGradient::Corrected {
         "the minimum-pressure gradient cannot pull a surface in"
     } else {
         return None;

@@ -4,13 +4,11 @@
 
 mod checkpoint;
 mod folder;
-mod numerics;
 mod outputs;
 pub mod report;
 mod setup;
 mod tally;
 
-pub use numerics::{configure, kernel};
 pub use setup::{apply_stage, build, build_with, preflight};
 
 use crate::model::{Case, Scheme};

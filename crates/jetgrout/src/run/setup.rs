@@ -87,7 +87,7 @@ fn plan<const D: usize>(case: &Case) -> Result<Plan<D>, RunError> {
     for a in 0..D {
         domain.periodic[a] = case.periodic[a];
     }
-    let kernel = super::numerics::kernel::<D>(n, case.spacing_m);
+    let kernel = n.kernel(D, case.spacing_m);
     let regions: Vec<Region<D>> = case
         .regions
         .iter()
@@ -145,7 +145,6 @@ pub fn build_with<const D: usize>(
         kernel,
         regions,
     } = plan::<D>(case)?;
-    let n = &case.numerics;
     let particles = geometry::fill(&domain, case.spacing_m, kernel.re_max(), &regions).map_err(|e| {
         RunError::Setup(match e {
             GeometryError::OutsideDomain { index } => {
@@ -163,13 +162,12 @@ pub fn build_with<const D: usize>(
             GeometryError::NoFluid => "no fluid particle: every fluid region lies inside a wall or outside the domain".into(),
         })
     })?;
-    let mut config = Config::new(domain, case.spacing_m);
+    let mut config = Config::from_numerics(domain, case.spacing_m, &case.numerics);
     config.gravity_m_per_s2 = vect(&case.gravity_m_per_s2);
     config.courant = case.courant;
     config.max_time_step_s = case.max_time_step_s;
     config.min_time_step_s = case.min_time_step_s;
     config.first_time_step_s = case.first_time_step_s;
-    super::numerics::configure(n, case.spacing_m, &mut config);
     adjust(&mut config);
     let materials = case
         .materials

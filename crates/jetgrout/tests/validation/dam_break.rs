@@ -289,7 +289,7 @@ fn dam_break_2d_front_at_2_5_mm() {
 /// steps, on the multigrid preconditioner.
 fn multigrid_ppe_iterations(l0: f64, steps: usize) -> f64 {
     let mut c = at_spacing(l0);
-    c.numerics.ppe_multigrid = true;
+    c.numerics.ppe_preconditioner = mps::solve::Preconditioner::Multigrid;
     let mut sim = build::<2>(&c).unwrap();
     let total: usize = (0..steps)
         .map(|_| sim.step(1.0).unwrap().pressure.iterations)
@@ -316,7 +316,7 @@ fn multigrid_ppe_leaves_the_dam_break_front_unchanged() {
     let t_end = 0.2 * (2.0 * 9.81 / A).sqrt();
     let jacobi = at_spacing(0.01);
     let mut multigrid = jacobi.clone();
-    multigrid.numerics.ppe_multigrid = true;
+    multigrid.numerics.ppe_preconditioner = mps::solve::Preconditioner::Multigrid;
     let fj = history_of(&jacobi, t_end).0.last().unwrap().1;
     let fm = history_of(&multigrid, t_end).0.last().unwrap().1;
     println!("front at 0.2 s: Jacobi {fj:.7}, multigrid {fm:.7} (Z)");

@@ -139,7 +139,7 @@ mod tests {
         let s = SolverSettings {
             relative_tolerance: 1e-10,
             max_iterations: 10 * n,
-            preconditioner: Default::default(),
+            preconditioner: crate::solve::Preconditioner::Jacobi,
         };
         let stats = Pcg::default().solve(&a, &b, &mut x, s);
         assert!(stats.converged);

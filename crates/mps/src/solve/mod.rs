@@ -108,10 +108,10 @@ pub struct SolverSettings {
 }
 
 /// The preconditioner M of the conjugate gradient.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Preconditioner {
     /// M = diag(A): cheapest a solve, but its iterations grow with the unknowns across.
-    #[default]
     Jacobi,
     /// One smoothed-aggregation multigrid V-cycle, rebuilt for each matrix: its iterations
     /// hardly grow with resolution, but its set-up costs tens of Jacobi iterations

@@ -24,15 +24,6 @@ pub struct Collision {
     pub restitution: f64,
 }
 
-impl Default for Collision {
-    fn default() -> Self {
-        Self {
-            distance_ratio: 0.5,
-            restitution: 0.2,
-        }
-    }
-}
-
 impl Collision {
     /// Corrects velocities and positions of fluid particles; returns the number of collisions.
     pub fn apply<const D: usize>(
@@ -153,7 +144,11 @@ mod tests {
             let (lat, mut p) = pair::<2>(gap);
             p.velocity[0][0] = speed;
             p.velocity[1][0] = -speed;
-            let hits = Collision::default().apply(&lat.ctx(1e-4), &mut p, &mut Vec::new());
+            let hits = Collision {
+                distance_ratio: 0.5,
+                restitution: 0.2,
+            }
+            .apply(&lat.ctx(1e-4), &mut p, &mut Vec::new());
             (hits, p.velocity[0][0], p.velocity[1][0])
         };
         let (hits, u0, u1) = run(0.4, 1.0);

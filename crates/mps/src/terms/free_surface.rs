@@ -20,15 +20,6 @@ pub struct FreeSurface {
     pub neighbour_ratio: f64,
 }
 
-impl Default for FreeSurface {
-    fn default() -> Self {
-        Self {
-            number_density_ratio: 0.97,
-            neighbour_ratio: 0.85,
-        }
-    }
-}
-
 impl FreeSurface {
     /// Computes the number density of every non-dummy particle and its surface flag.
     pub fn detect<const D: usize>(&self, ctx: &Context<D>, p: &mut Particles<D>) {
@@ -75,7 +66,7 @@ mod tests {
             let ctx = lat.ctx(1e-3);
             let criterion = FreeSurface {
                 neighbour_ratio,
-                ..Default::default()
+                ..crate::Numerics::default().free_surface()
             };
             criterion.detect(&ctx, &mut p);
             let centre = at(&p, Vect::<2>::zeros());
@@ -89,7 +80,9 @@ mod tests {
         }
         let (lat, mut pair) =
             lattice::<2>(1, |x| (x[1] == 0.0 && x[0] >= 0.0).then_some(Kind::Fluid));
-        FreeSurface::default().detect(&lat.ctx(1e-3), &mut pair);
+        crate::Numerics::default()
+            .free_surface()
+            .detect(&lat.ctx(1e-3), &mut pair);
         assert!(pair.free_surface.iter().all(|&s| s));
     }
 }

@@ -55,16 +55,22 @@ use crate::solve::{Csr, Pcg, SolveStats, SolverSettings};
 use crate::vector::Vect;
 use nalgebra::SMatrix;
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 
 /// The pressure-gradient operator.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum PressureGradient {
+    /// Koshizuka's gradient against the neighbourhood's minimum pressure.
+    #[serde(rename = "minimum")]
     MinimumPressure,
+    /// The first-order-consistent gradient, corrected by the inverse moment matrix.
     Corrected,
 }
 
 /// Where the wall particles' pressures come from.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum WallPressure {
     /// The PPE's solution at the wall particles.
     Solved,
@@ -115,27 +121,7 @@ pub struct PressureSettings {
     pub incremental: bool,
 }
 
-impl Default for PressureSettings {
-    fn default() -> Self {
-        Self {
-            gradient: PressureGradient::MinimumPressure,
-            wall_pressure: WallPressure::Solved,
-            source: PpeSource::Mixed { blend: 0.05 },
-            compressibility_per_pa: 0.45e-9,
-            solver: SolverSettings {
-                relative_tolerance: 1e-6,
-                max_iterations: 2000,
-                preconditioner: Default::default(),
-            },
-            clamp_negative: true,
-            max_density_error: 0.2,
-            incremental: false,
-        }
-    }
-}
-
 /// The pressure solver with its buffers, kept between steps.
-#[derive(Default)]
 pub struct PressureSolver {
     pub settings: PressureSettings,
     /// The viscous term's form, which sets the free-surface pressure of the incremental
@@ -225,7 +211,14 @@ impl PressureSolver {
         Self {
             settings,
             viscous_form,
-            ..Default::default()
+            matrix: Csr::default(),
+            pcg: Pcg::default(),
+            row_of: Vec::new(),
+            unknowns: Vec::new(),
+            rhs: Vec::new(),
+            solution: Vec::new(),
+            divergence: Vec::new(),
+            increment: Vec::new(),
         }
     }
 
@@ -577,7 +570,7 @@ mod tests {
             let solver = PressureSolver::new(
                 PressureSettings {
                     gradient,
-                    ..Default::default()
+                    ..crate::Numerics::default().pressure()
                 },
                 ViscousForm::Laplacian,
             );

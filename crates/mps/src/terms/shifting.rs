@@ -91,7 +91,6 @@ impl<const D: usize> Correction<D> for Shifting {
 mod tests {
     use super::*;
     use crate::terms::fixture::{L0, at, lattice};
-    use crate::terms::free_surface::FreeSurface;
 
     /// In a 13 × 13 lattice with its centre particle moved 0.1 l0 along x, shifting moves it
     /// back along −x by at most 0.05 l0, and leaves a particle whose neighbourhood is a full
@@ -104,7 +103,9 @@ mod tests {
         p.position[centre][0] = 0.1 * L0;
         lat.refresh(&p);
         let ctx = lat.ctx(1e-3);
-        FreeSurface::default().detect(&ctx, &mut p);
+        crate::Numerics::default()
+            .free_surface()
+            .detect(&ctx, &mut p);
         let before = p.position.clone();
         Shifting { coefficient: 0.005 }.apply(&ctx, &mut p, &mut Vec::new());
         let moved = p.position[centre] - before[centre];

@@ -220,14 +220,15 @@ fn curvature<const D: usize>(ctx: &Context<D>, p: &Particles<D>, i: usize) -> Op
 mod tests {
     use super::*;
     use crate::terms::fixture::{L0, lattice};
-    use crate::terms::free_surface::FreeSurface;
 
     /// (position, κ) of the surface particles of the lattice points within `k` spacings of
     /// the origin (per axis) for which `inside` holds.
     fn surface<const D: usize>(k: i64, inside: impl Fn(&Vect<D>) -> bool) -> Vec<(Vect<D>, f64)> {
         let (lat, mut p) = lattice::<D>(k, |x| inside(x).then_some(Kind::Fluid));
         let ctx = lat.ctx(1e-3);
-        FreeSurface::default().detect(&ctx, &mut p);
+        crate::Numerics::default()
+            .free_surface()
+            .detect(&ctx, &mut p);
         (0..p.len())
             .filter(|&i| p.free_surface[i])
             .map(|i| (p.position[i], curvature(&ctx, &p, i).unwrap_or(f64::NAN)))

@@ -32,14 +32,14 @@ use rayon::prelude::*;
 const DIFFUSION_NUMBER: f64 = 0.2;
 
 /// The discrete viscous operator.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum ViscousForm {
     /// η∇²u by the MPS Laplacian, (2D/(λ n0)) Σ_j η_ij (u_j − u_i) w_ij, component by
     /// component. It equals ∇·(2ηD) only inside a divergence-free flow of uniform η: its pair
     /// forces are not central, so a wall or a free surface transmits η ∇u·n, and a pure strain
     /// dissipates η|∇u|², half of 2η|D|² (a compressed cylinder carries 2/3 of 3ηε̇;
     /// docs/verification-uct.md).
-    #[default]
     Laplacian,
     /// ∇·(2ηD) by central pair forces, (2/B) Σ_j η_ij [(u_j − u_i)·e_ij] e_ij w_ij with
     /// e = r/|r| and B = Σ r² w e_x² e_y² over the lattice. Its fourth-moment expansion

@@ -42,7 +42,7 @@ fn the_implicit_step_matches_the_explicit_rate_and_conserves_momentum() {
     let solver = SolverSettings {
         relative_tolerance: 1e-12,
         max_iterations: 10_000,
-        preconditioner: Default::default(),
+        preconditioner: Preconditioner::Jacobi,
     };
     for form in [ViscousForm::Laplacian, ViscousForm::Stress] {
         for (dt, stiff) in [(1e-6, false), (100.0, true)] {
