@@ -292,10 +292,10 @@ fn case_of<const D: usize>(soil: &Rheology, s: &UctSettings) -> Case {
         domain_min,
         domain_max,
         periodic: vec![false; D],
-        max_time_step_s: dt,
-        min_time_step_s: defaults.min_time_step_s,
-        first_time_step_s: None,
-        courant: defaults.courant,
+        time: mps::TimeStepping {
+            max_step_s: dt,
+            ..defaults.time
+        },
         scheme: Scheme::CreepingFlow,
         numerics_overrides: Vec::new(),
         numerics,

@@ -6,7 +6,7 @@
 use crate::domain::Domain;
 use crate::kernel::Kernel;
 use crate::rheology::ShearRateInvariant;
-use crate::settings::{Numerics, PressureScheme, SourceTerm};
+use crate::settings::{Numerics, PressureScheme, SourceTerm, TimeStepping};
 use crate::solve::SolverSettings;
 use crate::terms::Correction;
 use crate::terms::collision::Collision;
@@ -23,18 +23,8 @@ pub struct Config<const D: usize> {
     pub domain: Domain<D>,
     pub kernel: Kernel,
     pub gravity_m_per_s2: Vect<D>,
-    /// Courant number C: Δt ≤ C l0 / |u|max.
-    pub courant: f64,
-    pub max_time_step_s: f64,
-    /// A step shorter than this means the run has blown up.
-    pub min_time_step_s: f64,
-    /// Start-up ramp: step n is at most `first · 1.05ⁿ`. Gravity (or any load) switched on
-    /// at t = 0 is an impulse; taken in one long step, the viscous predictor sees it without
-    /// the pressure that balances it, and the projection leaves a rotational remainder. In a
-    /// 1e4 Pa·s fluid at rest, steps of 50 ms from the start left speeds of 1e-3 m/s that
-    /// took seconds to decay; a ramp from 1 ms, under 5e-5 m/s (docs/validation.md). `None`:
-    /// no ramp.
-    pub first_time_step_s: Option<f64>,
+    /// The time-step limits.
+    pub time: TimeStepping,
     pub pressure: PressureSettings,
     /// `None` switches the collision treatment off.
     pub collision: Option<Collision>,
@@ -84,9 +74,9 @@ impl<const D: usize> Config<D> {
         Self::from_numerics(domain, spacing_m, &Numerics::default())
     }
 
-    /// The terms of a step as `n` sets them, for spacing `l0` in `domain`; the time step
-    /// (C = 0.2, Δt ≤ 1 ms, a step under 1 ns is a blow-up) and gravity (−9.81 m/s² on the
-    /// last axis) are not numerics and are set on the result.
+    /// The terms of a step as `n` sets them, for spacing `l0` in `domain`; the time-step
+    /// limits ([`TimeStepping::default`]) and gravity (−9.81 m/s² on the last axis) are not
+    /// numerics and are set on the result.
     pub fn from_numerics(domain: Domain<D>, spacing_m: f64, n: &Numerics) -> Self {
         let mut gravity = Vect::<D>::zeros();
         gravity[D - 1] = -9.81;
@@ -94,10 +84,7 @@ impl<const D: usize> Config<D> {
             domain,
             kernel: n.kernel(D, spacing_m),
             gravity_m_per_s2: gravity,
-            courant: 0.2,
-            max_time_step_s: 1e-3,
-            min_time_step_s: 1e-9,
-            first_time_step_s: None,
+            time: TimeStepping::default(),
             pressure: n.pressure(),
             collision: n.collision.then_some(Collision {
                 distance_ratio: n.collision_distance,

@@ -49,6 +49,6 @@ pub use kernel::Kernel;
 pub use material::Material;
 pub use particles::{Kind, Particles};
 pub use rheology::{Rheology, RheologyError, ShearRateInvariant};
-pub use settings::{Numerics, Scheme};
+pub use settings::{Numerics, Scheme, TimeStepping};
 pub use simulation::{Simulation, State, StepReport};
 pub use vector::Vect;

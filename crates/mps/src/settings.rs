@@ -119,6 +119,78 @@ impl Default for Numerics {
     }
 }
 
+/// The time-step limits of a run (a case file's `[time]`), in s.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TimeStepping {
+    /// Courant number C: Δt ≤ C l0 / |u|max.
+    pub courant: f64,
+    #[serde(rename = "max_step")]
+    pub max_step_s: f64,
+    /// A step shorter than this means the run has blown up.
+    #[serde(rename = "min_step")]
+    pub min_step_s: f64,
+    /// Start-up ramp: step n is at most `first · 1.05ⁿ`. Gravity (or any load) switched on
+    /// at t = 0 is an impulse; taken in one long step, the viscous predictor sees it without
+    /// the pressure that balances it, and the projection leaves a rotational remainder
+    /// (docs/validation.md, viscous fluid at rest). `None`: no ramp.
+    #[serde(rename = "first_step")]
+    pub first_step_s: Option<f64>,
+}
+
+/// C = 0.2, Δt ≤ 1 ms, a step under 1 ns is a blow-up, no ramp.
+impl Default for TimeStepping {
+    fn default() -> Self {
+        Self {
+            courant: 0.2,
+            max_step_s: 1e-3,
+            min_step_s: 1e-9,
+            first_step_s: None,
+        }
+    }
+}
+
+impl TimeStepping {
+    /// The ranges the engine accepts: the minimum step below the maximum, a ramp's first
+    /// step between the two.
+    pub fn check(&self) -> Result<(), SettingError> {
+        let ranges = [
+            ("courant", Some(self.courant), 1e-4, 1.0),
+            ("max_step", Some(self.max_step_s), 1e-12, 10.0),
+            ("min_step", Some(self.min_step_s), 0.0, self.max_step_s),
+            (
+                "first_step",
+                self.first_step_s,
+                self.min_step_s,
+                self.max_step_s,
+            ),
+        ];
+        out_of_range(
+            ranges
+                .iter()
+                .filter_map(|&(k, v, lo, hi)| Some((k, v?, lo, hi))),
+        )
+    }
+}
+
+/// The first (key, value, lo, hi) whose value lies outside [lo, hi] (NaN included), as an
+/// error; `hi = f64::MAX` reads as a lower bound alone.
+fn out_of_range(
+    mut ranges: impl Iterator<Item = (&'static str, f64, f64, f64)>,
+) -> Result<(), SettingError> {
+    match ranges.find(|(_, v, lo, hi)| !(*lo..=*hi).contains(v)) {
+        Some((key, v, lo, hi)) if hi == f64::MAX => Err(SettingError {
+            key,
+            message: format!("must be at least {lo}, got {v}"),
+        }),
+        Some((key, v, lo, hi)) => Err(SettingError {
+            key,
+            message: format!("{v} is outside the allowed range [{lo}, {hi}]"),
+        }),
+        None => Ok(()),
+    }
+}
+
 /// A setting outside what the engine accepts: the key and why.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[error("{message}")]
@@ -164,20 +236,7 @@ impl Numerics {
                 f64::MAX,
             ),
         ];
-        match ranges
-            .iter()
-            .find(|(_, v, lo, hi)| !(*lo..=*hi).contains(v))
-        {
-            Some(&(key, v, lo, hi)) if hi == f64::MAX => Err(SettingError {
-                key,
-                message: format!("must be at least {lo}, got {v}"),
-            }),
-            Some(&(key, v, lo, hi)) => Err(SettingError {
-                key,
-                message: format!("{v} is outside the allowed range [{lo}, {hi}]"),
-            }),
-            None => Ok(()),
-        }
+        out_of_range(ranges.into_iter())
     }
 
     /// The coefficient key the PPE source does not read: set, it would be silently inert.
@@ -316,5 +375,23 @@ mod tests {
         let e = zero.check().unwrap_err();
         assert_eq!(e.key, "ppe_max_iterations");
         assert!(e.message.contains("at least 1"), "{e}");
+    }
+
+    #[test]
+    fn time_limits_deserialise_and_are_checked_against_each_other() {
+        let t: TimeStepping = toml::from_str("max_step = 0.01\nfirst_step = 1e-4\n").unwrap();
+        assert_eq!((t.max_step_s, t.first_step_s), (0.01, Some(1e-4)));
+        assert!(t.check().is_ok());
+        assert_eq!(TimeStepping::default().check(), Ok(()));
+        let bad = TimeStepping {
+            min_step_s: 0.1,
+            ..t
+        };
+        assert_eq!(bad.check().unwrap_err().key, "min_step");
+        let ramp = TimeStepping {
+            first_step_s: Some(1.0),
+            ..t
+        };
+        assert_eq!(ramp.check().unwrap_err().key, "first_step");
     }
 }

@@ -124,7 +124,7 @@ impl<const D: usize> Simulation<D> {
                     .map(Material::max_kinematic_viscosity_m2_per_s)
                     .fold(0.0, f64::max);
                 let limit = ExplicitViscosity::time_step_limit(config.kernel.spacing_m, nu);
-                if limit >= config.max_time_step_s && config.smagorinsky.is_none() {
+                if limit >= config.time.max_step_s && config.smagorinsky.is_none() {
                     ViscosityScheme::Explicit
                 } else {
                     ViscosityScheme::Implicit(solver)
@@ -215,8 +215,8 @@ impl<const D: usize> Simulation<D> {
     /// The next time step: Courant limit, the terms' own limits and the user maximum.
     pub fn next_time_step(&self) -> f64 {
         let c = &self.config;
-        let mut dt = c.max_time_step_s;
-        if let Some(first) = c.first_time_step_s {
+        let mut dt = c.time.max_step_s;
+        if let Some(first) = c.time.first_step_s {
             dt = dt.min(first * STARTUP_GROWTH.powi(self.steps.min(1_000) as i32));
         }
         let jets = self
@@ -227,7 +227,7 @@ impl<const D: usize> Simulation<D> {
             .fold(0.0, f64::max);
         let fastest = self.max_speed.max(jets);
         if fastest > 0.0 {
-            dt = dt.min(c.courant * c.kernel.spacing_m / fastest);
+            dt = dt.min(c.time.courant * c.kernel.spacing_m / fastest);
         }
         let ctx = self.context(dt);
         for t in &self.explicit {
@@ -283,7 +283,7 @@ impl<const D: usize> Simulation<D> {
     fn phases(&mut self, max_dt_s: f64) -> Result<StepReport, StepError> {
         // Time step: the Courant and term limits, capped; one too short means a blow-up.
         let dt = self.next_time_step().min(max_dt_s);
-        guard::check_time_step(dt, self.config.min_time_step_s, self.steps, self.time_s)?;
+        guard::check_time_step(dt, self.config.time.min_step_s, self.steps, self.time_s)?;
         // Inflow: the active nozzles emit the rows they owe, or drive the fluid in their way.
         self.emit(dt);
         // Every `reorder_every` steps, the particles are sorted by cell, for memory locality.

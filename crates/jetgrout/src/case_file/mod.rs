@@ -20,7 +20,7 @@ pub use warnings::YIELD_PARAMETER_WARNING;
 use crate::model::{Case, MaterialSpec, NozzleSpec, Region, RegionKind};
 use checker::Checker;
 use raw::RawCase;
-use settings::{Domain, Steps};
+use settings::Domain;
 
 /// A case-file error: one message naming the key (and line where known).
 #[derive(Debug, thiserror::Error, PartialEq)]
@@ -71,12 +71,7 @@ impl Case {
             domain_max,
             periodic,
         } = settings::read_domain(&c, &raw)?;
-        let Steps {
-            max_time_step_s,
-            min_time_step_s,
-            first_time_step_s,
-            courant,
-        } = settings::read_time(&c, &raw.time)?;
+        let time = settings::read_time(&c, &raw.time)?;
         let (vtk_every_s, csv_every_s) = settings::read_output(&c, &raw.output)?;
 
         let mut materials = material::read_materials(&c, &raw.materials)?;
@@ -132,10 +127,7 @@ impl Case {
             domain_min,
             domain_max,
             periodic,
-            max_time_step_s,
-            min_time_step_s,
-            first_time_step_s,
-            courant,
+            time,
             scheme,
             numerics_overrides: overrides,
             numerics,

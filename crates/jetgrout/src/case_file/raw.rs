@@ -17,11 +17,12 @@ pub(super) struct RawCase {
     pub(super) end_time: Q,
     pub(super) gravity: Option<Spanned<Vec<Quantity>>>,
     pub(super) domain: RawDomain,
+    /// Read into [`mps::TimeStepping`] (`settings`).
     #[serde(default)]
-    pub(super) time: RawTime,
+    pub(super) time: super::settings::RawSettings,
     /// Read key by key into [`mps::Numerics`] over a scheme's values (`settings`).
     #[serde(default)]
-    pub(super) numerics: BTreeMap<String, Spanned<toml::Value>>,
+    pub(super) numerics: super::settings::RawSettings,
     #[serde(default)]
     pub(super) output: RawOutput,
     #[serde(default)]
@@ -64,15 +65,6 @@ pub(super) struct RawDomain {
     pub(super) min: Spanned<Vec<Quantity>>,
     pub(super) max: Spanned<Vec<Quantity>>,
     pub(super) periodic: Option<Vec<bool>>,
-}
-
-#[derive(Deserialize, Debug, Default)]
-#[serde(deny_unknown_fields)]
-pub(super) struct RawTime {
-    pub(super) max_step: Option<Q>,
-    pub(super) min_step: Option<Q>,
-    pub(super) first_step: Option<Q>,
-    pub(super) courant: Option<Q>,
 }
 
 #[derive(Deserialize, Debug, Default)]

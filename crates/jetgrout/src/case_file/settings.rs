@@ -3,9 +3,13 @@
 
 use super::CaseError;
 use super::checker::Checker;
-use super::raw::{RawCase, RawOutput, RawTime};
+use super::raw::{RawCase, RawOutput};
 use crate::model::{MaterialSpec, Numerics, Scheme};
 use crate::units::{Dimension, Quantity};
+use mps::TimeStepping;
+use mps::settings::SettingError;
+use serde::Serialize;
+use serde::de::DeserializeOwned;
 use std::collections::BTreeMap;
 use toml::Spanned;
 
@@ -73,68 +77,30 @@ pub(super) fn read_domain(c: &Checker, raw: &RawCase) -> Result<Domain, CaseErro
     })
 }
 
-/// The time-step limits of `[time]`, in s.
-pub(super) struct Steps {
-    pub(super) max_time_step_s: f64,
-    pub(super) min_time_step_s: f64,
-    pub(super) first_time_step_s: Option<f64>,
-    pub(super) courant: f64,
-}
+/// A section of engine settings as the case file gives it: each key's value and where.
+pub(super) type RawSettings = BTreeMap<String, Spanned<toml::Value>>;
 
-/// Reads `[time]`: the step limits, the start-up ramp and the Courant number.
-pub(super) fn read_time(c: &Checker, t: &RawTime) -> Result<Steps, CaseError> {
-    let max_time_step_s = c.opt(
-        "time.max_step",
-        &t.max_step,
-        Dimension::Time,
-        1e-3,
-        1e-12,
-        10.0,
-    )?;
-    let min_time_step_s = c.opt(
-        "time.min_step",
-        &t.min_step,
-        Dimension::Time,
-        1e-9,
-        0.0,
-        max_time_step_s,
-    )?;
-    let first_time_step_s = t
-        .first_step
-        .as_ref()
-        .map(|_| {
-            c.opt(
-                "time.first_step",
-                &t.first_step,
-                Dimension::Time,
-                0.0,
-                min_time_step_s,
-                max_time_step_s,
-            )
-        })
-        .transpose()?;
-    let courant = c.opt(
-        "time.courant",
-        &t.courant,
-        Dimension::Dimensionless,
-        0.2,
-        1e-4,
-        1.0,
-    )?;
-    Ok(Steps {
-        max_time_step_s,
-        min_time_step_s,
-        first_time_step_s,
-        courant,
-    })
-}
+/// The `[time]` keys and their units (all of them carry units, the Courant number none).
+const TIME_KEYS: [(&str, Dimension); 4] = [
+    ("max_step", Dimension::Time),
+    ("min_step", Dimension::Time),
+    ("first_step", Dimension::Time),
+    ("courant", Dimension::Dimensionless),
+];
 
 /// The `[numerics]` keys that carry units, with their dimensions; every other key is a plain
 /// number, a word or a switch, read by serde as the engine's [`Numerics`] declares it.
-const QUANTITY_KEYS: [(&str, Dimension); 2] = [
+const NUMERICS_UNIT_KEYS: [(&str, Dimension); 2] = [
     ("compressibility", Dimension::Compressibility),
     ("max_velocity", Dimension::Velocity),
 ];
+
+/// Reads `[time]` into the engine's [`TimeStepping`], over its defaults.
+pub(super) fn read_time(c: &Checker, raw: &RawSettings) -> Result<TimeStepping, CaseError> {
+    let time = overlay(c, "time", raw, TimeStepping::default(), &TIME_KEYS)?;
+    time.check().or_else(|e| setting_error(c, "time", raw, e))?;
+    Ok(time)
+}
 
 /// `[numerics]` as read: the scheme, its values with the case's keys over them, and those
 /// keys (in alphabetical order).
@@ -144,12 +110,12 @@ pub(super) struct ReadNumerics {
     pub(super) overrides: Vec<String>,
 }
 
-/// Reads `[numerics]`: the scheme it names (or the one the materials call for), then each
-/// other key deserialised into the engine's [`Numerics`] over the scheme's values and
-/// checked against the engine's ranges.
+/// Reads `[numerics]`: the scheme it names (or the one the materials call for), then the
+/// other keys into the engine's [`Numerics`] over the scheme's values, checked against the
+/// engine's ranges.
 pub(super) fn read_numerics(
     c: &Checker,
-    raw: &BTreeMap<String, Spanned<toml::Value>>,
+    raw: &RawSettings,
     materials: &[MaterialSpec],
 ) -> Result<ReadNumerics, CaseError> {
     let scheme = match raw.get("scheme") {
@@ -170,46 +136,22 @@ pub(super) fn read_numerics(
             }
         },
     };
-    let mut table = toml::Table::try_from(scheme.numerics()).expect("a scheme serialises");
-    let overrides: Vec<String> = raw.keys().filter(|k| *k != "scheme").cloned().collect();
-    for key in &overrides {
-        let spanned = &raw[key];
-        let mut value = spanned.get_ref().clone();
-        if let Some((_, dim)) = QUANTITY_KEYS.iter().find(|(k, _)| k == key) {
-            let q: Quantity = value
-                .clone()
-                .try_into()
-                .map_err(|e: toml::de::Error| invalid(c, key, spanned, e.message().to_string()))?;
-            value = toml::Value::Float(c.q(
-                &format!("numerics.{key}"),
-                &Spanned::new(spanned.span(), q),
-                *dim,
-            )?);
-        }
-        // Each key alone over the defaults, so that an error names the key it is about.
-        let alone = toml::Table::from_iter([(key.clone(), value.clone())]);
-        if let Err(e) = toml::Value::Table(alone).try_into::<Numerics>() {
-            return Err(invalid(c, key, spanned, e.message().to_string()));
-        }
-        table.insert(key.clone(), value);
-    }
-    let numerics: Numerics = toml::Value::Table(table)
-        .try_into()
-        .expect("every key was read alone");
-    let span_of = |key: &str| raw.get(key).map_or(0..0, |v| v.span());
-    if let Err(e) = numerics.check() {
-        return c.err(&format!("numerics.{}", e.key), span_of(e.key), e.message);
-    }
+    let mut keys = raw.clone();
+    keys.remove("scheme");
+    let numerics = overlay(c, "numerics", &keys, scheme.numerics(), &NUMERICS_UNIT_KEYS)?;
+    numerics
+        .check()
+        .or_else(|e| setting_error(c, "numerics", raw, e))?;
     // Each source has its own coefficient; the other one's would be silently inert.
     let inert = numerics.inert_source_key();
-    if raw.contains_key(inert) {
+    if let Some(v) = raw.get(inert) {
         let source = match inert {
             "source_blend" => "\"mixed\"",
             _ => "\"number-density\"",
         };
         return c.err(
             &format!("numerics.{inert}"),
-            span_of(inert),
+            v.span(),
             format!(
                 "applies to ppe_source = {source} only, and this case's PPE source is the other one"
             ),
@@ -218,13 +160,52 @@ pub(super) fn read_numerics(
     Ok(ReadNumerics {
         scheme,
         numerics,
-        overrides,
+        overrides: keys.into_keys().collect(),
     })
 }
 
-fn invalid(c: &Checker, key: &str, v: &Spanned<toml::Value>, message: String) -> CaseError {
-    c.err::<()>(&format!("numerics.{key}"), v.span(), message)
-        .unwrap_err()
+/// Lays the keys of `[section]` over `preset` and deserialises the result into the engine's
+/// settings type `T`. Keys in `units` are converted to SI first; each key is deserialised
+/// alone before they are put together, so that an error names the key it is about.
+fn overlay<T: Serialize + DeserializeOwned>(
+    c: &Checker,
+    section: &str,
+    raw: &RawSettings,
+    preset: T,
+    units: &[(&str, Dimension)],
+) -> Result<T, CaseError> {
+    let mut table = toml::Table::try_from(preset).expect("engine settings serialise");
+    for (key, spanned) in raw {
+        let name = format!("{section}.{key}");
+        let error = |message: String| c.err::<T>(&name, spanned.span(), message);
+        let mut value = spanned.get_ref().clone();
+        if let Some((_, dim)) = units.iter().find(|(k, _)| k == key) {
+            let q: Quantity = match value.try_into() {
+                Ok(q) => q,
+                Err(e) => return error(e.message().to_string()),
+            };
+            value = toml::Value::Float(c.q(&name, &Spanned::new(spanned.span(), q), *dim)?);
+        }
+        let alone = toml::Table::from_iter([(key.clone(), value.clone())]);
+        if let Err(e) = toml::Value::Table(alone).try_into::<T>() {
+            return error(e.message().to_string());
+        }
+        table.insert(key.clone(), value);
+    }
+    Ok(toml::Value::Table(table)
+        .try_into()
+        .expect("every key was read alone"))
+}
+
+/// An engine range check's error, at the key's line.
+fn setting_error<T>(
+    c: &Checker,
+    section: &str,
+    raw: &RawSettings,
+    e: SettingError,
+) -> Result<T, CaseError> {
+    let span = raw.get(e.key).map_or(0..0, |v| v.span());
+    c.err(&format!("{section}.{}", e.key), span, e.message)
 }
 
 /// Reads `[output]`: the VTK and CSV frame intervals (s).

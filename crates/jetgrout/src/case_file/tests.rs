@@ -44,7 +44,7 @@ fn reads_a_good_case_in_si() {
         }
     );
     assert_eq!(c.gravity_m_per_s2, vec![0.0, -9.81]);
-    assert_eq!(c.first_time_step_s, None);
+    assert_eq!(c.time.first_step_s, None);
 }
 
 #[test]
@@ -56,7 +56,7 @@ fn the_start_up_ramp_is_read_and_bounded_by_the_step_limits() {
         )
     };
     let c = Case::from_toml(&ramp("\"1 ms\""), "ramp.toml").unwrap();
-    assert_eq!(c.first_time_step_s, Some(1e-3));
+    assert_eq!(c.time.first_step_s, Some(1e-3));
     let e = error_of(&ramp("\"0.1 s\""));
     assert!(
         e.contains("time.first_step") && e.contains("outside the allowed range"),

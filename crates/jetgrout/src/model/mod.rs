@@ -32,12 +32,8 @@ pub struct Case {
     pub domain_min: Vec<f64>,
     pub domain_max: Vec<f64>,
     pub periodic: Vec<bool>,
-    pub max_time_step_s: f64,
-    pub min_time_step_s: f64,
-    /// The start-up ramp: the first step, each later one at most 5 % longer
-    /// ([`mps::Config::first_time_step_s`]); `None` starts at the full step.
-    pub first_time_step_s: Option<f64>,
-    pub courant: f64,
+    /// The time-step limits (`[time]`), with the start-up ramp.
+    pub time: mps::TimeStepping,
     /// The named scheme the numerics start from, and the `[numerics]` keys that override it,
     /// in alphabetical order.
     pub scheme: Scheme,

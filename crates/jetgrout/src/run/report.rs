@@ -160,8 +160,8 @@ fn inputs(p: &mut Page, c: &Case, s: &Value) {
             "time step",
             format!(
                 "at most {} s, Courant number {}",
-                sig(c.max_time_step_s, 3),
-                c.courant
+                sig(c.time.max_step_s, 3),
+                c.time.courant
             ),
         ),
     ]);

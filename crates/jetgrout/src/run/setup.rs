@@ -164,10 +164,7 @@ pub fn build_with<const D: usize>(
     })?;
     let mut config = Config::from_numerics(domain, case.spacing_m, &case.numerics);
     config.gravity_m_per_s2 = vect(&case.gravity_m_per_s2);
-    config.courant = case.courant;
-    config.max_time_step_s = case.max_time_step_s;
-    config.min_time_step_s = case.min_time_step_s;
-    config.first_time_step_s = case.first_time_step_s;
+    config.time = case.time;
     adjust(&mut config);
     let materials = case
         .materials

@@ -16,7 +16,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 /// pictures, so it runs at 0.1.
 fn short_process() -> Case {
     let mut c = case("jet-grouting");
-    c.courant = 0.1;
+    c.time.courant = 0.1;
     c.end_time_s = 0.03;
     c.vtk_every_s = Some(0.003);
     c.csv_every_s = Some(0.005);

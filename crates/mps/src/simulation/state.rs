@@ -119,7 +119,7 @@ mod tests {
         let domain = Domain::new(v(-0.1, -0.1), v(0.5, 0.5));
         let mut config = Config::new(domain.clone(), 0.02);
         // Steps set by the Courant limit, so that the fastest speed carries over.
-        config.max_time_step_s = 0.01;
+        config.time.max_step_s = 0.01;
         let tank = Shape::Tank {
             inner_min: v(0.0, 0.0),
             inner_max: v(0.4, 0.4),
