@@ -239,12 +239,18 @@ impl Numerics {
         out_of_range(ranges.into_iter())
     }
 
-    /// The coefficient key the PPE source does not read: set, it would be silently inert.
-    pub fn inert_source_key(&self) -> &'static str {
-        match self.ppe_source {
-            SourceTerm::Mixed => "density_relaxation",
-            SourceTerm::NumberDensity => "source_blend",
+    /// The keys these settings do not read, each with the setting that would make them
+    /// count: set in a case file, they would be silently inert.
+    pub fn inert_keys(&self) -> Vec<(&'static str, &'static str)> {
+        let mut keys = vec![match self.ppe_source {
+            SourceTerm::Mixed => ("density_relaxation", "ppe_source = \"number-density\""),
+            SourceTerm::NumberDensity => ("source_blend", "ppe_source = \"mixed\""),
+        }];
+        if !self.collision {
+            keys.push(("collision_distance", "collision = true"));
+            keys.push(("restitution", "collision = true"));
         }
+        keys
     }
 }
 
@@ -339,6 +345,17 @@ mod tests {
             assert!(s.numerics().check().is_ok(), "{s:?}");
         }
         assert_eq!(Scheme::MixedSource.numerics(), Numerics::default());
+        let free = Scheme::FreeSurface.numerics();
+        assert_eq!(free.inert_keys()[0].0, "source_blend");
+        let off = Numerics {
+            collision: false,
+            ..Numerics::default()
+        };
+        let inert: Vec<&str> = off.inert_keys().iter().map(|k| k.0).collect();
+        assert_eq!(
+            inert,
+            ["density_relaxation", "collision_distance", "restitution"]
+        );
     }
 
     #[test]

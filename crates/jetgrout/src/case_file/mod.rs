@@ -142,14 +142,11 @@ impl Case {
             column,
             reduction: None,
         };
-        let in_file = |name: &str| raw.materials.contains_key(name);
-        if let Some(w) = warnings::surface_tension_warning(source_name, &case, in_file) {
-            case.warnings.push(w);
-        }
         if let Some(r) = &raw.reduction {
             reduction::read_reduction(&c, r, &mut case)?;
         }
         limits::check_limits(&c, &raw, &case)?;
+        limits::check_surface_tension(&c, &raw, &case)?;
         Ok(case)
     }
 }

@@ -142,20 +142,15 @@ pub(super) fn read_numerics(
     numerics
         .check()
         .or_else(|e| setting_error(c, "numerics", raw, e))?;
-    // Each source has its own coefficient; the other one's would be silently inert.
-    let inert = numerics.inert_source_key();
-    if let Some(v) = raw.get(inert) {
-        let source = match inert {
-            "source_blend" => "\"mixed\"",
-            _ => "\"number-density\"",
-        };
-        return c.err(
-            &format!("numerics.{inert}"),
-            v.span(),
-            format!(
-                "applies to ppe_source = {source} only, and this case's PPE source is the other one"
-            ),
-        );
+    // A coefficient of a term the settings switch off would be silently inert.
+    for (key, needs) in numerics.inert_keys() {
+        if let Some(v) = raw.get(key) {
+            return c.err(
+                &format!("numerics.{key}"),
+                v.span(),
+                format!("applies with {needs} only, which this case's numerics do not set"),
+            );
+        }
     }
     Ok(ReadNumerics {
         scheme,

@@ -74,30 +74,33 @@ fn with_soil(cy: &str) -> String {
         )
 }
 
-/// Surface tension with the minimum-pressure gradient, which cannot pull a surface in,
-/// is warned about; with the corrected gradient it is not.
+/// Surface tension with the minimum-pressure gradient, which cannot pull a surface in, or
+/// with the incremental scheme, which does not apply it, is refused, naming the key and its
+/// line; with the corrected gradient in the classic projection it is read.
 #[test]
-fn surface_tension_without_the_corrected_gradient_is_warned_about() {
+fn surface_tension_the_pressure_solver_does_not_apply_is_refused() {
     let text = GOOD.replace(
         "viscosity = \"1 mPa s\"",
         "viscosity = \"1 mPa s\"\nsurface_tension = \"72 mN/m\"",
     );
-    let c = Case::from_toml(&text, "c.toml").unwrap();
-    assert!((c.materials[0].surface_tension_n_per_m - 0.072).abs() < 1e-15);
-    assert_eq!(c.warnings.len(), 1);
-    assert!(c.warnings[0].contains("materials.water.surface_tension"));
-    let corrected = format!("{text}[numerics]\npressure_gradient = \"corrected\"\n");
+    let line = text
+        .lines()
+        .position(|l| l.starts_with("surface_tension"))
+        .unwrap()
+        + 1;
+    let e = error_of(&text);
     assert!(
-        Case::from_toml(&corrected, "c.toml")
-            .unwrap()
-            .warnings
-            .is_empty()
+        e.contains(&format!(
+            "case.toml:{line}: `materials.water.surface_tension`"
+        )) && e.contains("minimum-pressure gradient"),
+        "{e}"
     );
+    let corrected = format!("{text}[numerics]\npressure_gradient = \"corrected\"\n");
+    let c = Case::from_toml(&corrected, "c.toml").unwrap();
+    assert!((c.materials[0].surface_tension_n_per_m - 0.072).abs() < 1e-15);
     let incremental = format!("{corrected}pressure_scheme = \"incremental\"\n");
-    let c = Case::from_toml(&incremental, "c.toml").unwrap();
-    assert_eq!(c.warnings.len(), 1);
-    assert!(c.warnings[0].contains("incremental"));
-    // The library's water carries a surface tension the user never set: no warning.
+    assert!(error_of(&incremental).contains("incremental"));
+    // The library's water carries a surface tension the user never set: no refusal.
     let library = GOOD.replace(
         "[materials.water]\ndensity = 1000\nviscosity = \"1 mPa s\"\n",
         "",
@@ -544,13 +547,20 @@ fn the_scheme_follows_the_materials_and_keys_override_it() {
     );
     let e = error_of(&format!("{GOOD}[numerics]\nsource_blend = 0.1\n"));
     assert!(
-        e.contains("numerics.source_blend") && e.contains("\"mixed\""),
+        e.contains("numerics.source_blend") && e.contains("ppe_source = \"mixed\""),
         "{e}"
     );
     let e = error_of(&format!(
         "{GOOD}[numerics]\nppe_source = \"mixed\"\ndensity_relaxation = 0.3\n"
     ));
     assert!(e.contains("numerics.density_relaxation"), "{e}");
+    let e = error_of(&format!(
+        "{GOOD}[numerics]\ncollision = false\nrestitution = 0.5\n"
+    ));
+    assert!(
+        e.contains("numerics.restitution") && e.contains("collision = true"),
+        "{e}"
+    );
 }
 
 #[test]
