@@ -142,6 +142,41 @@ fn smallest_extent(shape: &RegionShape) -> Option<f64> {
     }
 }
 
+/// Surface tension set in the case file where the pressure solver does not apply it: with
+/// the incremental scheme, or with the minimum-pressure gradient. A library material named
+/// by a region carries its own surface tension, which the user did not set, so it is not
+/// refused (docs/reliability.md).
+pub(super) fn check_surface_tension(
+    c: &Checker,
+    raw: &RawCase,
+    case: &Case,
+) -> Result<(), CaseError> {
+    let Some((name, q)) = raw.materials.iter().find_map(|(name, m)| {
+        let q = m.surface_tension.as_ref()?;
+        let set = case
+            .materials
+            .iter()
+            .any(|s| &s.name == name && s.surface_tension_n_per_m > 0.0);
+        set.then_some((name, q))
+    }) else {
+        return Ok(());
+    };
+    let why = if case.numerics.pressure_scheme == PressureScheme::Incremental {
+        "the incremental pressure scheme does not apply it"
+    } else if case.numerics.pressure_gradient != PressureGradient::Corrected {
+        "the minimum-pressure gradient cannot pull a surface in"
+    } else {
+        return Ok(());
+    };
+    c.err(
+        &format!("materials.{name}.surface_tension"),
+        q.span(),
+        format!(
+            "is set, but {why}: surface tension needs [numerics] pressure_gradient = \"corrected\" and pressure_scheme = \"projection\" (or leave it out)"
+        ),
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::super::tests::{GOOD, error_of};
@@ -203,39 +238,4 @@ mod tests {
             "{e}"
         );
     }
-}
-
-/// Surface tension set in the case file where the pressure solver does not apply it: with
-/// the incremental scheme, or with the minimum-pressure gradient. A library material named
-/// by a region carries its own surface tension, which the user did not set, so it is not
-/// refused (docs/reliability.md).
-pub(super) fn check_surface_tension(
-    c: &Checker,
-    raw: &RawCase,
-    case: &Case,
-) -> Result<(), CaseError> {
-    let Some((name, q)) = raw.materials.iter().find_map(|(name, m)| {
-        let q = m.surface_tension.as_ref()?;
-        let set = case
-            .materials
-            .iter()
-            .any(|s| &s.name == name && s.surface_tension_n_per_m > 0.0);
-        set.then_some((name, q))
-    }) else {
-        return Ok(());
-    };
-    let why = if case.numerics.pressure_scheme == PressureScheme::Incremental {
-        "the incremental pressure scheme does not apply it"
-    } else if case.numerics.pressure_gradient != PressureGradient::Corrected {
-        "the minimum-pressure gradient cannot pull a surface in"
-    } else {
-        return Ok(());
-    };
-    c.err(
-        &format!("materials.{name}.surface_tension"),
-        q.span(),
-        format!(
-            "is set, but {why}: surface tension needs [numerics] pressure_gradient = \"corrected\" and pressure_scheme = \"projection\" (or leave it out)"
-        ),
-    )
 }
