@@ -5,11 +5,26 @@
 use jetgrout::cases;
 use jetgrout::model::Case;
 use jetgrout::plots::{Plot, Series, Style, write_png};
+use jetgrout::run::RunOptions;
 use mps::Simulation;
 use std::path::PathBuf;
 
 pub fn case(name: &str) -> Case {
     Case::from_toml(cases::find(name).expect("embedded case"), name).expect("valid case")
+}
+
+/// The test's own output folder `name` under the target directory.
+pub fn scratch(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(name)
+}
+
+/// Options of a run into [`scratch`]`(name)`, which is the test's own and rewritten each run.
+pub fn scratch_options(name: &str) -> RunOptions {
+    RunOptions {
+        out_dir: scratch(name),
+        overwrite: true,
+        ..Default::default()
+    }
 }
 
 /// Steps until `t_end`, calling `each` after every step.

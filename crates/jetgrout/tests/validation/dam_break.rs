@@ -60,9 +60,30 @@ const KO_EXPERIMENT: &[(f64, f64)] = &[
 const A: f64 = 0.25;
 /// The largest distance to Koshizuka & Oka's MPS front for Z ≤ 3.
 const BAR_KO: f64 = 0.10;
-/// The mean distance to Martin & Moyce for Z ≤ 3 (MPS-Basic on this geometry: 12.3 % at
-/// 10 mm, 13.2 % at 5 mm, 14.3 % at 2.5 mm).
+/// Issue 17's bar on the mean distance to Martin & Moyce for Z ≤ 3, set from its figures for
+/// MPS-Basic (12.3 % at 10 mm, 13.2 % at 5 mm, 14.3 % at 2.5 mm). MPS-Basic run on this
+/// lattice and measured by this test's metric gives 14.7 % and 15.5 % (docs/validation.md).
 const BAR_MM_MEAN: f64 = 0.15;
+
+/// MPS-Basic's front on this geometry at 10 mm (commit 334886f, its own numerics, the
+/// column's 1,250 particles filling 0.25 × 0.5 m), as T, Z (docs/validation.md).
+const MPS_BASIC_10MM: &str =
+    include_str!("../../../../docs/figures/mps-basic-dam-break-front-10mm.csv");
+
+/// The largest distance to MPS-Basic's front at 10 mm for Z ≤ 3 (measured: 1.0 %, at
+/// T = 0.84; one run of each code, so the bar is twice that).
+const BAR_MPS_BASIC: f64 = 0.02;
+
+fn mps_basic_10mm() -> Vec<(f64, f64)> {
+    MPS_BASIC_10MM
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let (t, z) = l.split_once(',').expect("T,Z");
+            (t.parse().expect("T"), z.parse().expect("Z"))
+        })
+        .collect()
+}
 /// The fronts at t = 0.2 s of two spacings agree within this.
 const BAR_SPACING: f64 = 0.03;
 
@@ -204,6 +225,11 @@ fn dam_break_2d_front_follows_koshizuka_and_oka_mps() {
                     style: Style::Markers,
                 },
                 Series {
+                    label: "MPS-Basic, l0 = 10 mm (run here)".into(),
+                    points: mps_basic_10mm(),
+                    style: Style::Dashed,
+                },
+                Series {
                     label: "Martin & Moyce 1952, a = 1.125 in".into(),
                     points: MM_SMALL.to_vec(),
                     style: Style::Markers,
@@ -225,8 +251,15 @@ fn dam_break_2d_front_follows_koshizuka_and_oka_mps() {
         "dam-break-front.png",
     );
     println!(
-        "l0 = 10 mm: mean distance to Martin & Moyce {:.1} %, fastest particle {fine_speed:.2} m/s",
-        100.0 * mean_distance_martin_moyce(&fine)
+        "l0 = 10 mm: mean distance to Martin & Moyce {:.1} % (MPS-Basic {:.1} %), fastest particle {fine_speed:.2} m/s",
+        100.0 * mean_distance_martin_moyce(&fine),
+        100.0 * mean_distance_martin_moyce(&mps_basic_10mm())
+    );
+    let d_basic = distance(&fine, &mps_basic_10mm());
+    assert!(
+        d_basic < BAR_MPS_BASIC,
+        "front off MPS-Basic's by {:.1} % at 10 mm",
+        100.0 * d_basic
     );
     assert!(
         d_fine < BAR_KO && d_coarse < BAR_KO,
@@ -255,7 +288,7 @@ fn dam_break_2d_front_converges_with_spacing() {
 }
 
 #[test]
-#[ignore = "fails: the mean distance to Martin & Moyce is 15.5 % (10 mm) and 15.9 % (5 mm); see docs/validation.md"]
+#[ignore = "fails: the mean distance to Martin & Moyce is 15.5 % (10 mm) and 15.9 % (5 mm), against MPS-Basic's 14.7 % and 15.5 % on the same lattice and metric; see docs/validation.md"]
 fn dam_break_2d_front_follows_martin_and_moyce() {
     for l0 in [0.01, 0.005] {
         let mm = mean_distance_martin_moyce(&history(l0, 2.6).0);
@@ -329,7 +362,7 @@ fn multigrid_ppe_leaves_the_dam_break_front_unchanged() {
 /// written at the first step at or after their time and never shorten a step.
 #[test]
 fn the_output_schedule_does_not_change_the_run() {
-    use jetgrout::run::{RunOptions, run};
+    use jetgrout::run::run;
     let finals: Vec<Vec<u8>> = [Some(0.01), Some(0.02), None]
         .iter()
         .map(|&every| {
@@ -338,16 +371,10 @@ fn the_output_schedule_does_not_change_the_run() {
             c.csv_every_s = every;
             c.vtk_every_s = Some(every.unwrap_or(0.3));
             let label = every.map_or("none".to_string(), |e| format!("{e}"));
-            let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
-                .join(format!("output-schedule-{label}"));
-            let opts = RunOptions {
-                out_dir: out.clone(),
-                overwrite: true,
-                ..Default::default()
-            };
+            let opts = crate::common::scratch_options(&format!("output-schedule-{label}"));
             let s = run(&c, &opts, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
             println!("frames every {label}: {} steps", s.steps);
-            std::fs::read(out.join("final.csv")).expect("final.csv")
+            std::fs::read(opts.out_dir.join("final.csv")).expect("final.csv")
         })
         .collect();
     assert!(

@@ -3,7 +3,7 @@
 //! the ballistic arc y = y0 − g x²/(2v²) of its particles.
 
 use crate::common::{case, run_to, save_csv};
-use jetgrout::run::{RunOptions, apply_stage, build, run};
+use jetgrout::run::{apply_stage, build, run};
 use jetgrout::soilcrete::{Column, Estimate};
 use jetgrout::uct::guideline_soil;
 use mps::Kind;
@@ -253,19 +253,11 @@ fn cut(qu_pa: f64, pressure_pa: f64) -> (Column, Estimate) {
     let rho = c.materials[nozzle.material].density_kg_per_m3;
     nozzle.speed_m_per_s = (2.0 * pressure_pa / rho).sqrt();
     nozzle.flow_m3_per_s = nozzle.speed_m_per_s * nozzle.diameter_m;
-    let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!(
+    let opts = crate::common::scratch_options(&format!(
         "jet-cutting-{:.0}kPa-{:.0}MPa",
         qu_pa / 1e3,
         pressure_pa / 1e6
     ));
-    let opts = RunOptions {
-        out_dir: out,
-        csv_every_s: None,
-        // The folder under the target directory is the test's own, rewritten each run.
-        overwrite: true,
-        stop: None,
-        ..Default::default()
-    };
     let s = run(&c, &opts, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
     let (col, est) = (s.column.unwrap(), s.estimate.unwrap());
     println!(
@@ -356,15 +348,7 @@ fn reduced_jet_cuts_as_deep_as_the_real_one() {
             time_factor: 1.0,
         }
         .apply(&mut c);
-        let opts = RunOptions {
-            out_dir: std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
-                .join(format!("jet-cutting-reduced-{jet_factor}")),
-            csv_every_s: None,
-            // The folder under the target directory is the test's own, rewritten each run.
-            overwrite: true,
-            stop: None,
-            ..Default::default()
-        };
+        let opts = crate::common::scratch_options(&format!("jet-cutting-reduced-{jet_factor}"));
         let s = run(&c, &opts, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
         let col = s.column.unwrap();
         println!(
@@ -383,15 +367,8 @@ fn reduced_jet_cuts_as_deep_as_the_real_one() {
 /// Runs the embedded `jet-grouting` case (the whole Table 1 process on a 2D section).
 fn whole_process() -> (jetgrout::run::Summary, std::path::PathBuf) {
     let c = case("jet-grouting");
-    let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("jet-grouting");
-    let opts = RunOptions {
-        out_dir: out.clone(),
-        csv_every_s: None,
-        // The folder under the target directory is the test's own, rewritten each run.
-        overwrite: true,
-        stop: None,
-        ..Default::default()
-    };
+    let opts = crate::common::scratch_options("jet-grouting");
+    let out = opts.out_dir.clone();
     let s = run(&c, &opts, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
     let col = s.column.as_ref().unwrap();
     println!(
@@ -518,15 +495,8 @@ fn paper_case_starts_boring_in_3d() {
     let mut c = case("paper-table1");
     assert!((c.end_time_s - 79.0 / 20.0).abs() < 1e-12);
     c.end_time_s = 0.02;
-    let out = std::path::PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("paper-table1");
-    let opts = RunOptions {
-        out_dir: out.clone(),
-        csv_every_s: None,
-        // The folder under the target directory is the test's own, rewritten each run.
-        overwrite: true,
-        stop: None,
-        ..Default::default()
-    };
+    let opts = crate::common::scratch_options("paper-table1");
+    let out = opts.out_dir.clone();
     let s = run(&c, &opts, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(s.status, "completed");
     let r = s.reduction.unwrap();

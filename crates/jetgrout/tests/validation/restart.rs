@@ -28,7 +28,7 @@ fn short_process() -> Case {
 }
 
 fn folder(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join(format!("restart-{name}"))
+    crate::common::scratch(&format!("restart-{name}"))
 }
 
 fn options(out: &Path, resume: bool, stop: Option<Arc<AtomicBool>>) -> RunOptions {
