@@ -184,6 +184,9 @@ enum CaseAction {
     List,
     /// Print an embedded case file.
     Show { name: String },
+    /// Print every setting of a numerics scheme (free-surface, mixed-source or
+    /// creeping-flow) as a [numerics] section.
+    Scheme { name: String },
 }
 
 fn main() -> ExitCode {
@@ -285,6 +288,16 @@ fn execute(command: Command) -> Result<(), Failure> {
             action: CaseAction::Show { name },
         } => {
             print!("{}", embedded_text(&name)?);
+            Ok(())
+        }
+        Command::Case {
+            action: CaseAction::Scheme { name },
+        } => {
+            let scheme = mps::Scheme::from_name(&name).ok_or_else(|| {
+                let names: Vec<&str> = mps::Scheme::ALL.iter().map(|s| s.name()).collect();
+                format!("no scheme \"{name}\" (available: {})", names.join(", "))
+            })?;
+            print!("{}", jetgrout::case_file::scheme_section(scheme));
             Ok(())
         }
         Command::Bench {

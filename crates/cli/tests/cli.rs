@@ -169,6 +169,10 @@ fn bad_values_give_one_message_and_exit_code_2() {
         (vec!["params", "--qu", "60 m"], "--qu: unknown unit"),
         (vec!["run", "/nonexistent/case.toml"], "error:"),
         (vec!["case", "show", "no-such-case"], "no embedded case"),
+        (
+            vec!["case", "scheme", "fast"],
+            "no scheme \"fast\" (available: free-surface",
+        ),
     ] {
         let o = jetgrout(&args);
         assert_eq!(o.status.code(), Some(2), "{args:?}");
@@ -621,4 +625,21 @@ fn uct_fit_and_sweep_write_their_reports() {
         assert!(page.contains("data-chart=\"chart-0\""), "{name}: no chart");
     }
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// `case scheme NAME` prints the scheme's every setting as a `[numerics]` section.
+#[test]
+fn case_scheme_prints_every_setting() {
+    let o = jetgrout(&["case", "scheme", "creeping-flow"]);
+    assert_eq!(o.status.code(), Some(0));
+    let text = String::from_utf8(o.stdout).unwrap();
+    for line in [
+        "[numerics]",
+        "scheme = \"creeping-flow\"",
+        "pressure_scheme = \"incremental\"",
+        "viscous_form = \"stress\"",
+        "source_blend = 0.01",
+    ] {
+        assert!(text.lines().any(|l| l == line), "{line} in\n{text}");
+    }
 }

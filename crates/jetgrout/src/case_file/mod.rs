@@ -11,10 +11,13 @@ mod reduction;
 mod region;
 mod settings;
 #[cfg(test)]
+mod settings_tests;
+#[cfg(test)]
 mod tests;
 mod warnings;
 
 pub use column::DEFAULT_GROUT_FRACTION;
+pub use settings::scheme_section;
 pub use warnings::YIELD_PARAMETER_WARNING;
 
 use crate::model::{Case, MaterialSpec, NozzleSpec, Region, RegionKind};

@@ -159,6 +159,30 @@ pub(super) fn read_numerics(
     })
 }
 
+/// A scheme's every setting as a `[numerics]` section a case file can take as it is (SI
+/// numbers; the keys its PPE source or switches leave inert are left out, since a case file
+/// may not set them).
+pub fn scheme_section(scheme: Scheme) -> String {
+    let numerics = scheme.numerics();
+    let mut table = toml::Table::try_from(&numerics).expect("engine settings serialise");
+    for (key, _) in numerics.inert_keys() {
+        table.remove(key);
+    }
+    let mut out = format!(
+        "# Every [numerics] setting of the {0} scheme, in SI (docs/case-file.md).\n[numerics]\nscheme = \"{0}\"\n",
+        scheme.name()
+    );
+    for (key, value) in table {
+        // Rust's shortest round-trip form (4.5e-10, not 0.00000000045) is valid TOML.
+        let value = match value {
+            toml::Value::Float(f) => format!("{f:?}"),
+            other => other.to_string(),
+        };
+        out.push_str(&format!("{key} = {value}\n"));
+    }
+    out
+}
+
 /// Lays the keys of `[section]` over `preset` and deserialises the result into the engine's
 /// settings type `T`. Keys in `units` are converted to SI first; each key is deserialised
 /// alone before they are put together, so that an error names the key it is about.

@@ -66,7 +66,7 @@ fn the_start_up_ramp_is_read_and_bounded_by_the_step_limits() {
 
 const BINGHAM: &str = "[materials.soil]\ndensity = 1600\nyield_stress = \"30 kPa\"\nplastic_viscosity = \"17000 Pa s\"\nCY\n[materials.water]";
 
-fn with_soil(cy: &str) -> String {
+pub(super) fn with_soil(cy: &str) -> String {
     GOOD.replace("[materials.water]", &BINGHAM.replace("CY", cy))
         .replace(
             "kind = \"fluid\"\nmaterial = \"water\"",
@@ -521,80 +521,4 @@ fn stl_walls_are_read_scaled_and_checked() {
     .to_string();
     assert!(e.contains("region[0].unit"), "{e}");
     std::fs::remove_dir_all(&dir).ok();
-}
-
-/// Water alone gets the free-surface scheme, a yield-stress material the mixed-source one;
-/// `scheme` picks either, other keys override it and are listed, and a coefficient of the
-/// PPE source the case does not use is refused.
-#[test]
-fn the_scheme_follows_the_materials_and_keys_override_it() {
-    use crate::model::Scheme;
-    let water = Case::from_toml(GOOD, "c").unwrap();
-    assert_eq!(water.scheme, Scheme::FreeSurface);
-    assert_eq!(water.numerics, Scheme::FreeSurface.numerics());
-    assert!(water.numerics_overrides.is_empty());
-    let soil = Case::from_toml(&with_soil("yield_parameter = 1e-4"), "c").unwrap();
-    assert_eq!(soil.scheme, Scheme::MixedSource);
-    let named = format!("{GOOD}[numerics]\nscheme = \"mixed-source\"\nshifting = 0.005\n");
-    let named = Case::from_toml(&named, "c").unwrap();
-    assert_eq!(named.scheme, Scheme::MixedSource);
-    assert_eq!(named.numerics_overrides, vec!["shifting".to_string()]);
-    assert_eq!(named.numerics.shifting, 0.005);
-    let e = error_of(&format!("{GOOD}[numerics]\nscheme = \"fast\"\n"));
-    assert!(
-        e.contains("numerics.scheme") && e.contains("free-surface"),
-        "{e}"
-    );
-    let e = error_of(&format!("{GOOD}[numerics]\nsource_blend = 0.1\n"));
-    assert!(
-        e.contains("numerics.source_blend") && e.contains("ppe_source = \"mixed\""),
-        "{e}"
-    );
-    let e = error_of(&format!(
-        "{GOOD}[numerics]\nppe_source = \"mixed\"\ndensity_relaxation = 0.3\n"
-    ));
-    assert!(e.contains("numerics.density_relaxation"), "{e}");
-    let e = error_of(&format!(
-        "{GOOD}[numerics]\ncollision = false\nrestitution = 0.5\n"
-    ));
-    assert!(
-        e.contains("numerics.restitution") && e.contains("collision = true"),
-        "{e}"
-    );
-}
-
-#[test]
-fn the_preconditioners_are_read_and_a_wrong_one_is_named() {
-    use mps::solve::Preconditioner;
-    let text = format!("{GOOD}[numerics]\nppe_preconditioner = \"multigrid\"\n");
-    let c = Case::from_toml(&text, "c.toml").unwrap();
-    assert_eq!(c.numerics.ppe_preconditioner, Preconditioner::Multigrid);
-    assert_eq!(c.numerics.viscosity_preconditioner, Preconditioner::Jacobi);
-    assert_eq!(c.numerics_overrides, vec!["ppe_preconditioner".to_string()]);
-    let e = error_of(&format!(
-        "{GOOD}[numerics]\nviscosity_preconditioner = \"amg\"\n"
-    ));
-    assert!(e.contains("numerics.viscosity_preconditioner"), "{e}");
-    assert!(e.contains("`jacobi` or `multigrid`"), "{e}");
-}
-
-/// `[numerics]` deserialises into the engine's settings: a key with units is converted, and
-/// an unknown key, a wrong type or a value out of range is named with its line.
-#[test]
-fn numerics_keys_are_read_into_the_engine_settings_and_bad_ones_named() {
-    let lines = GOOD.lines().count();
-    let text = format!("{GOOD}[numerics]\ncompressibility = \"2 1/GPa\"\nshifting = 0\n");
-    let c = Case::from_toml(&text, "c.toml").unwrap();
-    assert_eq!(c.numerics.compressibility_per_pa, 2e-9);
-    assert_eq!(c.numerics.shifting, 0.0);
-    let at = |key: &str, message: &str| {
-        let e = error_of(&format!("{GOOD}[numerics]\n{key}\n"));
-        let want = format!("case.toml:{}: `numerics.", lines + 2);
-        assert!(e.contains(&want) && e.contains(message), "{e}");
-    };
-    at("shiftng = 0.01", "unknown field `shiftng`");
-    at("collision = \"yes\"", "expected a boolean");
-    at("restitution = 2", "outside the allowed range [0, 1]");
-    at("restitution = nan", "outside the allowed range");
-    at("max_velocity = \"5 kg\"", "unknown unit");
 }
