@@ -216,15 +216,23 @@ fn overlay<T: Serialize + DeserializeOwned>(
         .expect("every key was read alone"))
 }
 
-/// An engine range check's error, at the key's line.
+/// An engine range check's error, at the key's line; a default the file does not set (a
+/// `min_step` above a `max_step` the file lowers) is said to be one.
 fn setting_error<T>(
     c: &Checker,
     section: &str,
     raw: &RawSettings,
     e: SettingError,
 ) -> Result<T, CaseError> {
-    let span = raw.get(e.key).map_or(0..0, |v| v.span());
-    c.err(&format!("{section}.{}", e.key), span, e.message)
+    let key = format!("{section}.{}", e.key);
+    match raw.get(e.key) {
+        Some(v) => c.err(&key, v.span(), e.message),
+        None => c.err(
+            &key,
+            0..0,
+            format!("{} (the default; set it in [{section}])", e.message),
+        ),
+    }
 }
 
 /// Reads `[output]`: the VTK and CSV frame intervals (s).

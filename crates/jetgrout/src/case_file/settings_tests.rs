@@ -96,3 +96,13 @@ fn a_printed_scheme_reads_back_as_itself() {
         );
     }
 }
+
+/// A default that the file's own keys put out of range is named as a default.
+#[test]
+fn a_default_out_of_range_is_named_as_the_default() {
+    let e = error_of(&GOOD.replace("end_time = 0.1", "end_time = 0.1\n[time]\nmax_step = 1e-10"));
+    assert!(
+        e.contains("`time.min_step`") && e.contains("(the default; set it in [time])"),
+        "{e}"
+    );
+}
