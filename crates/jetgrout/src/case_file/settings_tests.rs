@@ -106,3 +106,19 @@ fn a_default_out_of_range_is_named_as_the_default() {
         "{e}"
     );
 }
+
+/// Every key of the engine's settings has its row in docs/case-file.md, so a new setting
+/// cannot land undocumented.
+#[test]
+fn every_settings_key_is_documented() {
+    let doc = include_str!("../../../../docs/case-file.md");
+    let numerics = toml::Table::try_from(mps::Numerics::default()).unwrap();
+    let time = toml::Table::try_from(mps::TimeStepping {
+        first_step_s: Some(1e-3),
+        ..Default::default()
+    })
+    .unwrap();
+    for key in numerics.keys().chain(time.keys()) {
+        assert!(doc.contains(&format!("| `{key}` |")), "{key} has no row");
+    }
+}
