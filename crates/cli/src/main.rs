@@ -294,8 +294,7 @@ fn execute(command: Command) -> Result<(), Failure> {
             action: CaseAction::Scheme { name },
         } => {
             let scheme = mps::Scheme::from_name(&name).ok_or_else(|| {
-                let names: Vec<&str> = mps::Scheme::ALL.iter().map(|s| s.name()).collect();
-                format!("no scheme \"{name}\" (available: {})", names.join(", "))
+                format!("no scheme \"{name}\" (available: {})", mps::Scheme::names())
             })?;
             print!("{}", jetgrout::case_file::scheme_section(scheme));
             Ok(())

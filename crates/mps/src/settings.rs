@@ -292,6 +292,11 @@ impl Scheme {
         Self::ALL.into_iter().find(|s| s.name() == name)
     }
 
+    /// The names, for messages: "free-surface, mixed-source, creeping-flow".
+    pub fn names() -> String {
+        Self::ALL.map(Self::name).join(", ")
+    }
+
     /// Free-surface water when every material is Newtonian, else the mixed-source set.
     pub fn for_rheologies<'a>(mut rheologies: impl Iterator<Item = &'a Rheology>) -> Self {
         if rheologies.all(|r| r.critical_shear_rate_per_s().is_none()) {

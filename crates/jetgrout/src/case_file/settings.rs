@@ -123,14 +123,13 @@ pub(super) fn read_numerics(
         Some(v) => match v.get_ref().as_str().and_then(Scheme::from_name) {
             Some(s) => s,
             None => {
-                let names: Vec<&str> = Scheme::ALL.iter().map(|s| s.name()).collect();
                 return c.err(
                     "numerics.scheme",
                     v.span(),
                     format!(
                         "{} is not a scheme (use one of: {})",
                         v.get_ref(),
-                        names.join(", ")
+                        Scheme::names()
                     ),
                 );
             }

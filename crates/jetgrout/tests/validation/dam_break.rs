@@ -189,6 +189,7 @@ fn distances(h: &[(f64, f64)]) -> (f64, f64, f64) {
 fn dam_break_2d_front_follows_koshizuka_and_oka_mps() {
     let (fine, fine_speed) = history(0.01, 3.2);
     let (coarse, _) = history(0.025, 3.2);
+    let basic = mps_basic_10mm();
     for (l0, h) in [(10, &fine), (25, &coarse)] {
         let (mm, ko, ko_exp) = distances(h);
         println!(
@@ -226,7 +227,7 @@ fn dam_break_2d_front_follows_koshizuka_and_oka_mps() {
                 },
                 Series {
                     label: "MPS-Basic, l0 = 10 mm (run here)".into(),
-                    points: mps_basic_10mm(),
+                    points: basic.clone(),
                     style: Style::Dashed,
                 },
                 Series {
@@ -253,9 +254,9 @@ fn dam_break_2d_front_follows_koshizuka_and_oka_mps() {
     println!(
         "l0 = 10 mm: mean distance to Martin & Moyce {:.1} % (MPS-Basic {:.1} %), fastest particle {fine_speed:.2} m/s",
         100.0 * mean_distance_martin_moyce(&fine),
-        100.0 * mean_distance_martin_moyce(&mps_basic_10mm())
+        100.0 * mean_distance_martin_moyce(&basic)
     );
-    let d_basic = distance(&fine, &mps_basic_10mm());
+    let d_basic = distance(&fine, &basic);
     assert!(
         d_basic < BAR_MPS_BASIC,
         "front off MPS-Basic's by {:.1} % at 10 mm",
