@@ -204,6 +204,17 @@ pub fn run_case(
             out.display()
         );
     }
+    if let Some(e) = &summary.first_escape {
+        // Fluid leaves through the domain's bounds only where the case lets it or the run
+        // has gone wrong; the run still completes, so the user is told once, on stderr.
+        eprintln!(
+            "warning: {} of the {} fluid particles left the domain and were removed, the first at step {} (t = {:.6} s); in a closed tank this means the run went wrong there (docs/reliability.md)",
+            summary.removed_particles,
+            summary.fluid_particles + summary.emitted_particles,
+            e.step,
+            e.time_s
+        );
+    }
     if let Some(c) = &summary.column {
         println!(
             "soilcrete column (grout fraction ≥ {}): diameter {:.3} m (largest slice; formed slices {:.3} ± {:.3} m; farthest particles {:.3} m), height {:.3} m, volume {:.4} m{}, {} particles",

@@ -376,6 +376,38 @@ fn unconverged_solves_exit_3_unless_accepted() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// Fluid that leaves the domain is removed and the run completes, but the user is told once,
+/// on stderr, how many particles left and the step the first left at; `summary.json` has the
+/// same step. Here gravity of 2000 m/s² upwards throws the tank's water out of its open top.
+#[test]
+fn fluid_leaving_the_domain_is_reported_with_its_first_step() {
+    let (dir, case) = short_case("escape", "tank");
+    let text = std::fs::read_to_string(&case).unwrap();
+    let text = text.replace(
+        "end_time = \"0.01 s\"",
+        "end_time = \"0.02 s\"\ngravity = [0, \"2000 m/s2\"]",
+    );
+    std::fs::write(&case, text).unwrap();
+    let out = dir.join("out");
+    let o = run_into(&case, &out, &[]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let (removed, step) = (&v["removed_particles"], &v["first_escape"]["step"]);
+    assert!(removed.as_u64().unwrap() > 0, "{v}");
+    let warning = stderr(&o)
+        .lines()
+        .find(|l| l.starts_with("warning:") && l.contains("left the domain"))
+        .unwrap_or_else(|| panic!("no warning in {}", stderr(&o)))
+        .to_string();
+    assert!(
+        warning.contains(&format!("{removed} of the 600 fluid particles"))
+            && warning.contains(&format!("at step {step} ")),
+        "{warning}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 /// A domain whose neighbour-search grid would not fit in memory is refused before anything
 /// is allocated, naming `[domain]`, with exit 2 (it used to abort the process); a spacing
 /// whose particles would not fit is refused naming the spacing.

@@ -17,7 +17,7 @@ use std::path::Path;
 pub const CHECKPOINT: &str = "checkpoint.bin";
 const MAGIC: &[u8; 8] = b"JGCKPT\r\n";
 /// The layout of [`Checkpoint`]; raised whenever it changes.
-const FORMAT: u32 = 1;
+const FORMAT: u32 = 2;
 
 /// What identifies the run a checkpoint belongs to.
 #[derive(Debug, PartialEq, Serialize, Deserialize)]

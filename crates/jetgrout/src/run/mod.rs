@@ -27,7 +27,7 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 use tally::Tally;
-pub use tally::{Solve, Unconverged};
+pub use tally::{Escape, Solve, Unconverged};
 
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
@@ -88,7 +88,10 @@ pub struct Summary {
     pub fluid_particles: usize,
     pub wall_particles: usize,
     pub dummy_particles: usize,
+    /// Fluid particles that left the domain through its bounds, and the first step at which
+    /// any did (outlets are counted in the column's mud discharged, not here).
     pub removed_particles: usize,
+    pub first_escape: Option<Escape>,
     /// Particles the nozzles emitted.
     pub emitted_particles: usize,
     /// Volume the nozzles gave up because the way was shut (m³; m² per metre in 2D).
@@ -248,10 +251,10 @@ fn run_dim<const D: usize>(
             n.active = t >= spec.start_s && t < spec.end_s;
         }
         let target = case.end_time_s.min(apply_stage(case, &mut sim, t));
-        let n = sim.particles.len();
+        let (n, removed) = (sim.particles.len(), sim.removed());
         match sim.step_towards(target) {
             Ok(r) => {
-                tally.record(&r, n);
+                tally.record(&r, n, sim.removed() - removed);
                 progress(&Progress {
                     time_s: r.time_s,
                     end_time_s: case.end_time_s,
@@ -330,6 +333,7 @@ fn run_dim<const D: usize>(
         wall_particles: counts.2,
         dummy_particles: counts.3,
         removed_particles: sim.removed(),
+        first_escape: tally.first_escape.clone(),
         emitted_particles: sim.emitted(),
         nozzle_volume_lost_m3: sim.nozzles.iter().fold(0.0, |a, n| a + n.lost_m3),
         steps,

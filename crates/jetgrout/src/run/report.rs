@@ -445,8 +445,17 @@ fn health(p: &mut Page, dir: &Path, s: &Value) {
         ("unconverged solves", text("unconverged_solves")),
         ("first unconverged solve", first),
         (
-            "particles emitted / removed",
-            format!("{} / {}", s["emitted_particles"], s["removed_particles"]),
+            "particles emitted / removed (left the domain)",
+            match s["first_escape"].as_object() {
+                Some(e) => format!(
+                    "{} / {}, the first at step {} (t = {:.6} s)",
+                    s["emitted_particles"],
+                    s["removed_particles"],
+                    e["step"],
+                    num(&e["time_s"])
+                ),
+                None => format!("{} / {}", s["emitted_particles"], s["removed_particles"]),
+            },
         ),
         (
             "volume the nozzles gave up (m³; m² in 2D)",

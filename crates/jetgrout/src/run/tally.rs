@@ -31,6 +31,15 @@ pub struct Unconverged {
     pub relative_residual: f64,
 }
 
+/// The first step at which fluid left the domain through its bounds (and was removed).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Escape {
+    pub step: u64,
+    pub time_s: f64,
+    /// Particles that left in that step.
+    pub particles: usize,
+}
+
 /// The solver statistics and wall time of a run so far (the iteration totals and maxima
 /// are the step history's, [`History::pressure_iterations`]).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -38,6 +47,7 @@ pub(super) struct Tally {
     pub(super) residual_max: f64,
     pub(super) unconverged: u64,
     pub(super) first_unconverged: Option<Unconverged>,
+    pub(super) first_escape: Option<Escape>,
     /// Σ particles over the steps taken.
     pub(super) particle_steps: f64,
     /// Wall time of the earlier sessions of a resumed run (s).
@@ -48,9 +58,17 @@ pub(super) struct Tally {
 }
 
 impl Tally {
-    /// Counts one step of a simulation of `particles` particles.
-    pub(super) fn record(&mut self, r: &StepReport, particles: usize) {
+    /// Counts one step of a simulation of `particles` particles, of which `escaped` left
+    /// the domain through its bounds in that step.
+    pub(super) fn record(&mut self, r: &StepReport, particles: usize, escaped: usize) {
         self.history.record(r);
+        if escaped > 0 && self.first_escape.is_none() {
+            self.first_escape = Some(Escape {
+                step: r.step,
+                time_s: r.time_s,
+                particles: escaped,
+            });
+        }
         self.particle_steps += particles as f64;
         self.residual_max = self.residual_max.max(r.pressure.relative_residual);
         self.unconverged += u64::from(!r.pressure.converged);
