@@ -208,7 +208,7 @@ pub fn run_case(
         // Fluid leaves through the domain's bounds only where the case lets it or the run
         // has gone wrong; the run still completes, so the user is told once, on stderr.
         eprintln!(
-            "warning: {} of the {} fluid particles left the domain and were removed, the first at step {} (t = {:.6} s); in a closed tank this means the run went wrong there (docs/reliability.md)",
+            "warning: {} of the {} fluid particles left the domain and were removed, the first at step {} (t = {:.6} s); unless the case lets fluid go (an open top, a jet into air), the run went wrong there (docs/reliability.md)",
             summary.removed_particles,
             summary.fluid_particles + summary.emitted_particles,
             e.step,
