@@ -84,6 +84,22 @@ mod tests {
         assert!(find(DEFAULT).is_some());
     }
 
+    /// The case files docs/ gives to reproduce its tables read as they are written.
+    #[test]
+    fn the_case_files_of_docs_scripts_parse() {
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/scripts");
+        let mut read = 0;
+        for entry in std::fs::read_dir(dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_some_and(|e| e == "toml") {
+                let (c, _) = Case::from_file(&path).unwrap_or_else(|e| panic!("{e}"));
+                assert!(!c.name.is_empty());
+                read += 1;
+            }
+        }
+        assert!(read >= 3, "{read} case files in {dir}");
+    }
+
     /// Issue 17: the validated flows run on the scheme their materials pick, with no
     /// `[numerics]` override; the cases that still override say why in their comments
     /// (docs/validation.md), and this list says which they are.
