@@ -190,3 +190,46 @@ fn water_over_slurry_follows_the_layered_rho_g_h() {
         "{lowest_water} {highest_slurry}"
     );
 }
+
+/// Issue 17: still water on the scheme every case with a yield-stress material gets, and so
+/// the water of every jet grouting case (`docs/scripts/water-tank-2d.toml`: 0.3 m of water,
+/// 15 mm, steps of up to 2 ms, with `scheme = "viscoplastic"`), run for 3 s. Checked: no
+/// blow-up, no particle leaves, and the water's top stays within 1.5 l0 of where it started
+/// (on `free-surface` the same tank keeps every particle and its top rises 13 mm).
+#[test]
+#[ignore = "fails: on the viscoplastic scheme the still tank blows up at 0.47 s, where the same keys with the classic projection hold it (docs/validation.md, water at rest on the viscoplastic scheme); 3 s"]
+fn still_water_stays_at_rest_on_the_viscoplastic_scheme() {
+    let text = include_str!("../../../../docs/scripts/water-tank-2d.toml");
+    let c = jetgrout::model::Case::from_toml(
+        &format!("{text}\n[numerics]\nscheme = \"viscoplastic\"\n"),
+        "water-tank-2d",
+    )
+    .unwrap();
+    assert_eq!(c.scheme, mps::Scheme::Viscoplastic);
+    let mut sim = build::<2>(&c).unwrap();
+    let top = |s: &mps::Simulation<2>| {
+        let p = &s.particles;
+        (0..p.len())
+            .filter(|&i| p.kind[i] == Kind::Fluid)
+            .map(|i| p.position[i][1])
+            .fold(f64::MIN, f64::max)
+    };
+    let start = top(&sim);
+    while sim.time_s() < c.end_time_s - 1e-12 {
+        if let Err(e) = sim.step_towards(c.end_time_s) {
+            panic!("still water blew up: {e}");
+        }
+        assert_eq!(
+            sim.removed(),
+            0,
+            "water left the tank by t = {:.3} s",
+            sim.time_s()
+        );
+    }
+    let rise = top(&sim) - start;
+    println!(
+        "still water on viscoplastic: top rose {rise:.4} m in {} steps",
+        sim.steps()
+    );
+    assert!(rise.abs() < 1.5 * c.spacing_m, "the top moved {rise:.4} m");
+}
