@@ -446,16 +446,18 @@ fn health(p: &mut Page, dir: &Path, s: &Value) {
         ("first unconverged solve", first),
         (
             "particles emitted / removed (left the domain)",
-            match s["first_escape"].as_object() {
-                Some(e) => format!(
-                    "{} / {}, the first at step {} (t = {:.6} s)",
-                    s["emitted_particles"],
-                    s["removed_particles"],
-                    e["step"],
-                    num(&e["time_s"])
-                ),
-                None => format!("{} / {}", s["emitted_particles"], s["removed_particles"]),
-            },
+            format!(
+                "{} / {}{}",
+                s["emitted_particles"],
+                s["removed_particles"],
+                s["first_escape"]
+                    .as_object()
+                    .map_or(String::new(), |e| format!(
+                        ", the first at step {} (t = {:.6} s)",
+                        e["step"],
+                        num(&e["time_s"])
+                    ))
+            ),
         ),
         (
             "volume the nozzles gave up (m³; m² in 2D)",

@@ -215,17 +215,14 @@ fn still_water_stays_at_rest_on_the_viscoplastic_scheme() {
             .fold(f64::MIN, f64::max)
     };
     let start = top(&sim);
-    while sim.time_s() < c.end_time_s - 1e-12 {
-        if let Err(e) = sim.step_towards(c.end_time_s) {
-            panic!("still water blew up: {e}");
-        }
+    run_to(&mut sim, c.end_time_s, |s| {
         assert_eq!(
-            sim.removed(),
+            s.removed(),
             0,
             "water left the tank by t = {:.3} s",
-            sim.time_s()
+            s.time_s()
         );
-    }
+    });
     let rise = top(&sim) - start;
     println!(
         "still water on viscoplastic: top rose {rise:.4} m in {} steps",
