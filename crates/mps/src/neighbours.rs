@@ -178,8 +178,18 @@ pub struct Neighbours<const D: usize> {
     inner_start: Vec<u32>,
     inner_list: Vec<u32>,
     grid: CellGrid<D>,
+    /// Each work item's counts and entries of both lists, kept between builds so that a
+    /// build allocates nothing once they have grown (docs/performance.md).
+    parts: Vec<[Part; 2]>,
     valid: bool,
     builds: u64,
+}
+
+/// One work item's share of a list: its particles' neighbour counts and their entries.
+#[derive(Clone, Debug, Default)]
+struct Part {
+    counts: Vec<u32>,
+    entries: Vec<u32>,
 }
 
 impl<const D: usize> Neighbours<D> {
@@ -281,34 +291,38 @@ impl<const D: usize> Neighbours<D> {
         );
         let inner_kept = self.has_inner();
         let grid = &self.grid;
-        let chunks: Vec<[(Vec<u32>, Vec<u32>); 2]> = (0..positions.len())
-            .collect::<Vec<_>>()
-            .par_chunks(CHUNK)
-            .map(|idx| {
-                let [mut all, mut inner] =
-                    [(); 2].map(|_| (Vec::with_capacity(idx.len()), Vec::new()));
-                for &i in idx {
-                    let before = (all.1.len(), inner.1.len());
+        let n = positions.len();
+        self.parts.resize_with(n.div_ceil(CHUNK), Default::default);
+        self.parts.truncate(n.div_ceil(CHUNK));
+        self.parts
+            .par_iter_mut()
+            .enumerate()
+            .for_each(|(c, [all, inner])| {
+                for part in [&mut *all, &mut *inner] {
+                    part.counts.clear();
+                    part.entries.clear();
+                }
+                for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
+                    let before = (all.entries.len(), inner.entries.len());
                     if kinds[i] != Kind::Dummy {
                         let pi = &positions[i];
                         grid.for_each_near(pi, |j| {
                             let d2 = domain.delta(pi, &positions[j as usize]).norm_squared();
                             if j as usize != i && d2 < r2 {
-                                all.1.push(j);
+                                all.entries.push(j);
                                 if inner_kept && d2 < inner2 {
-                                    inner.1.push(j);
+                                    inner.entries.push(j);
                                 }
                             }
                         });
                     }
-                    all.0.push((all.1.len() - before.0) as u32);
-                    inner.0.push((inner.1.len() - before.1) as u32);
+                    all.counts.push((all.entries.len() - before.0) as u32);
+                    inner.counts.push((inner.entries.len() - before.1) as u32);
                 }
-                [all, inner]
-            })
-            .collect();
-        // The chunks' lists are joined in parallel, each into its own slice at its offset,
-        // so the join costs no serial copy and each chunk stays in its thread's cache.
+            });
+        // The parts are joined in parallel, each into its own slice at its offset, so the
+        // join costs no serial copy and each part stays in its thread's cache.
+        let parts = &self.parts;
         for (k, (start, list)) in [
             (&mut self.start, &mut self.list),
             (&mut self.inner_start, &mut self.inner_list),
@@ -317,14 +331,14 @@ impl<const D: usize> Neighbours<D> {
         .enumerate()
         {
             start.clear();
-            start.resize(positions.len() + 1, 0);
+            start.resize(n + 1, 0);
             list.clear();
-            list.resize(chunks.iter().map(|c| c[k].1.len()).sum(), 0);
-            // Each chunk's slice of the list, and the entries before it.
-            let mut pieces = Vec::with_capacity(chunks.len());
+            list.resize(parts.iter().map(|p| p[k].entries.len()).sum(), 0);
+            // Each part's slice of the list, and the entries before it.
+            let mut pieces = Vec::with_capacity(parts.len());
             let (mut rest, mut offset) = (list.as_mut_slice(), 0u32);
-            for chunk in &chunks {
-                let len = chunk[k].1.len();
+            for part in parts {
+                let len = part[k].entries.len();
                 let (piece, tail) = rest.split_at_mut(len);
                 pieces.push((piece, offset));
                 offset += len as u32;
@@ -333,9 +347,9 @@ impl<const D: usize> Neighbours<D> {
             start[1..]
                 .par_chunks_mut(CHUNK)
                 .zip(pieces)
-                .zip(&chunks)
-                .for_each(|((starts, (piece, offset)), chunk)| {
-                    let (counts, entries) = &chunk[k];
+                .zip(parts)
+                .for_each(|((starts, (piece, offset)), part)| {
+                    let Part { counts, entries } = &part[k];
                     piece.copy_from_slice(entries);
                     let mut end = offset;
                     for (s, c) in starts.iter_mut().zip(counts) {
