@@ -26,6 +26,8 @@ pub struct CellGrid<const D: usize> {
     cell_start: Vec<u32>,
     /// Particle indices ordered by cell.
     sorted: Vec<u32>,
+    /// Their positions in the same order, so that a search reads them contiguously.
+    sorted_position: Vec<Vect<D>>,
     cell_of: Vec<u32>,
 }
 
@@ -38,6 +40,7 @@ impl<const D: usize> Default for CellGrid<D> {
             periodic: [false; D],
             cell_start: Vec::new(),
             sorted: Vec::new(),
+            sorted_position: Vec::new(),
             cell_of: Vec::new(),
         }
     }
@@ -108,40 +111,71 @@ impl<const D: usize> CellGrid<D> {
             self.sorted[*slot as usize] = i as u32;
             *slot += 1;
         }
+        self.sorted_position.clear();
+        self.sorted_position
+            .extend(self.sorted.iter().map(|&i| positions[i as usize]));
     }
 
-    /// Calls `f(j)` for every particle in the 3^D cells around `p`.
+    /// Calls `f(j, x_j)` for every particle in the 3^D cells around `p`, cell by cell with
+    /// the first axis fastest. Along a non-periodic first axis the three cells of a row are
+    /// one contiguous run of the sorted particles, read in one pass.
     #[inline]
-    fn for_each_near(&self, p: &Vect<D>, mut f: impl FnMut(u32)) {
+    fn for_each_near(&self, p: &Vect<D>, mut f: impl FnMut(u32, &Vect<D>)) {
         let c = self.coords(p);
-        let stencil = 3usize.pow(D as u32);
-        'cells: for s in 0..stencil {
+        let mut visit = |first: usize, last: usize| {
+            let (a, b) = (
+                self.cell_start[first] as usize,
+                self.cell_start[last + 1] as usize,
+            );
+            for (&j, x) in self.sorted[a..b].iter().zip(&self.sorted_position[a..b]) {
+                f(j, x);
+            }
+        };
+        let rows = 3usize.pow(D as u32 - 1);
+        'rows: for s in 0..rows {
             let mut code = s;
-            let mut nc = [0usize; D];
-            for a in 0..D {
+            let mut nc = c;
+            for (a, k) in nc.iter_mut().enumerate().skip(1) {
                 let off = (code % 3) as isize - 1;
                 code /= 3;
-                let k = c[a] as isize + off;
-                let n = self.dims[a] as isize;
-                nc[a] = if self.periodic[a] {
-                    if n < 3 && off != 0 && (k.rem_euclid(n) as usize == c[a]) {
-                        continue 'cells;
+                match self.shifted(&c, a, off) {
+                    Some(shifted) => *k = shifted,
+                    None => continue 'rows,
+                }
+            }
+            if self.periodic[0] {
+                for off in -1..=1 {
+                    if let Some(k) = self.shifted(&c, 0, off) {
+                        nc[0] = k;
+                        let cell = self.linear(&nc);
+                        visit(cell, cell);
                     }
-                    k.rem_euclid(n) as usize
-                } else if k < 0 || k >= n {
-                    continue 'cells;
-                } else {
-                    k as usize
-                };
+                }
+            } else {
+                nc[0] = c[0].saturating_sub(1);
+                let first = self.linear(&nc);
+                nc[0] = (c[0] + 1).min(self.dims[0] - 1);
+                visit(first, self.linear(&nc));
             }
-            let cell = self.linear(&nc);
-            let (a, b) = (
-                self.cell_start[cell] as usize,
-                self.cell_start[cell + 1] as usize,
-            );
-            for &j in &self.sorted[a..b] {
-                f(j);
+        }
+    }
+
+    /// The cell index along axis `a` of the neighbour cell at offset `off` (−1, 0 or 1) from
+    /// cell `c`: wrapped along a periodic axis, none outside the grid (or where a periodic
+    /// axis of fewer than three cells would visit a cell twice).
+    #[inline]
+    fn shifted(&self, c: &[usize; D], a: usize, off: isize) -> Option<usize> {
+        let k = c[a] as isize + off;
+        let n = self.dims[a] as isize;
+        if self.periodic[a] {
+            if n < 3 && off != 0 && (k.rem_euclid(n) as usize == c[a]) {
+                return None;
             }
+            Some(k.rem_euclid(n) as usize)
+        } else if k < 0 || k >= n {
+            None
+        } else {
+            Some(k as usize)
         }
     }
 
@@ -306,8 +340,8 @@ impl<const D: usize> Neighbours<D> {
                     let before = (all.entries.len(), inner.entries.len());
                     if kinds[i] != Kind::Dummy {
                         let pi = &positions[i];
-                        grid.for_each_near(pi, |j| {
-                            let d2 = domain.delta(pi, &positions[j as usize]).norm_squared();
+                        grid.for_each_near(pi, |j, xj| {
+                            let d2 = domain.delta(pi, xj).norm_squared();
                             if j as usize != i && d2 < r2 {
                                 all.entries.push(j);
                                 if inner_kept && d2 < inner2 {
