@@ -9,6 +9,9 @@ use rayon::prelude::*;
 /// row, so this size leaves every bit unchanged.
 pub(super) const BLOCK: usize = 128;
 
+/// Rows a product sums at once ([`Chunk::rows_times`]).
+const ROWS_AT_ONCE: usize = 4;
+
 /// The rows `b · BLOCK ..` of a [`Csr`] matrix in compressed-sparse-row form (of a
 /// [`super::BlockCsr`], its block rows, a column and D × D values a block).
 #[derive(Clone, Debug, Default)]
@@ -31,6 +34,28 @@ impl Chunk {
     pub(super) fn row(&self, k: usize) -> (&[u32], &[f64]) {
         let (a, e) = (self.row_start[k] as usize, self.row_start[k + 1] as usize);
         (&self.col[a..e], &self.val[a..e])
+    }
+
+    /// Rows `k .. k + ROWS_AT_ONCE` times `x`, their sums interleaved so that the CPU
+    /// overlaps their dependent additions; each row is still summed in its own entry order,
+    /// so every bit is the one row-by-row summation gives.
+    fn rows_times(&self, k: usize, x: &[f64]) -> [f64; ROWS_AT_ONCE] {
+        let rows: [(&[u32], &[f64]); ROWS_AT_ONCE] = std::array::from_fn(|t| self.row(k + t));
+        let common = rows.iter().map(|(c, _)| c.len()).min().unwrap_or(0);
+        let head: [(&[u32], &[f64]); ROWS_AT_ONCE] =
+            std::array::from_fn(|t| (&rows[t].0[..common], &rows[t].1[..common]));
+        let mut s = [0.0; ROWS_AT_ONCE];
+        for e in 0..common {
+            for (st, (c, v)) in s.iter_mut().zip(&head) {
+                *st += v[e] * x[c[e] as usize];
+            }
+        }
+        for (st, (c, v)) in s.iter_mut().zip(&rows) {
+            for (j, v) in c[common..].iter().zip(&v[common..]) {
+                *st += v * x[*j as usize];
+            }
+        }
+        s
     }
 
     fn entries(&self, k: usize) -> impl Iterator<Item = (usize, f64)> + '_ {
@@ -87,7 +112,11 @@ impl SpdMatrix for Csr {
         y.par_chunks_mut(BLOCK)
             .zip(&self.chunks)
             .for_each(|(ys, c)| {
-                for (k, yi) in ys.iter_mut().enumerate() {
+                let done = ys.len() - ys.len() % ROWS_AT_ONCE;
+                for (g, yg) in ys[..done].chunks_exact_mut(ROWS_AT_ONCE).enumerate() {
+                    yg.copy_from_slice(&c.rows_times(g * ROWS_AT_ONCE, x));
+                }
+                for (k, yi) in ys.iter_mut().enumerate().skip(done) {
                     *yi = c.entries(k).fold(0.0, |s, (j, v)| s + v * x[j]);
                 }
             });
@@ -148,6 +177,32 @@ mod tests {
         for (i, xi) in x.iter().enumerate().step_by(97) {
             let exact = (i as f64 + 1.0) * (n - i) as f64 / 2.0;
             assert!((xi - exact).abs() < 1e-6 * exact, "{i}: {xi} vs {exact}");
+        }
+    }
+
+    /// The product sums rows four at a time; every row must keep the bits of its own
+    /// entry-order sum, whatever the rows' lengths (empty ones, and a last group of fewer).
+    #[test]
+    fn product_is_bit_for_bit_the_row_by_row_sum() {
+        let n = 2 * BLOCK + 7;
+        let value = |i: usize, j: usize| ((i * 31 + j * 17) % 23) as f64 / 7.0 - 1.3;
+        let width = |i: usize| (i * 5) % 11;
+        let mut a = Csr::default();
+        a.assemble(n, |i, c, v| {
+            for t in 0..width(i) {
+                let j = (i + t * 37) % n;
+                c.push(j as u32);
+                v.push(value(i, j));
+            }
+        });
+        let x: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
+        let mut y = vec![f64::NAN; n];
+        a.mul(&x, &mut y);
+        for (i, yi) in y.iter().enumerate() {
+            let expected = (0..width(i))
+                .map(|t| (i + t * 37) % n)
+                .fold(0.0, |s, j| s + value(i, j) * x[j]);
+            assert_eq!(yi.to_bits(), expected.to_bits(), "row {i}");
         }
     }
 }
