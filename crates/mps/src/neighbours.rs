@@ -327,7 +327,6 @@ impl<const D: usize> Neighbours<D> {
         let grid = &self.grid;
         let n = positions.len();
         self.parts.resize_with(n.div_ceil(CHUNK), Default::default);
-        self.parts.truncate(n.div_ceil(CHUNK));
         self.parts
             .par_iter_mut()
             .enumerate()
