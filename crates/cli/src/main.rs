@@ -5,6 +5,7 @@
 mod bench;
 mod plot;
 mod run;
+mod scaling;
 mod soil;
 
 use clap::{Parser, Subcommand};
@@ -132,6 +133,11 @@ enum Command {
         /// Jacobi, to compare the two.
         #[arg(long)]
         multigrid: bool,
+        /// Instead of the table: the speed-up of all threads (`RAYON_NUM_THREADS`, at least
+        /// 2) over one on the 10 mm dam break, both runs in one process in alternate turns,
+        /// so that both see the machine in the same seconds.
+        #[arg(long)]
+        scaling: bool,
     },
 }
 
@@ -307,9 +313,15 @@ fn execute(command: Command) -> Result<(), Failure> {
             Ok(())
         }
         Command::Bench {
+            scaling: true,
+            json,
+            ..
+        } => scaling::run(rayon::current_num_threads().max(2), json),
+        Command::Bench {
             quick,
             json,
             multigrid,
+            scaling: false,
         } => bench::run(quick, json, multigrid),
         Command::Plot(a) => plot::plot(&a),
         Command::Uct { soil, args } => soil::run_uct(&soil, &args),
