@@ -136,7 +136,7 @@ enum Command {
         /// Instead of the table: the speed-up of all threads (`RAYON_NUM_THREADS`, at least
         /// 2) over one on the 10 mm dam break, both runs in one process in alternate turns,
         /// so that both see the machine in the same seconds.
-        #[arg(long)]
+        #[arg(long, conflicts_with_all = ["quick", "multigrid"])]
         scaling: bool,
     },
 }

@@ -2,10 +2,11 @@
 //! 10 mm (issue 19). `COPIES` identical runs on one thread and as many on all threads share
 //! one process, each on its own rayon pool, and advance in turns of `TURN_STEPS` steps,
 //! one run after the other. The runs are identical bit for bit, so each turn is the same
-//! work in every copy, and the fastest copy of each turn is the time the turn takes on a
-//! machine that nothing else slows: on a shared host, whose second core comes and goes
-//! within a second, separate runs compare only over many alternations
-//! (docs/performance.md). The final particles of all copies must agree bit for bit.
+//! work in every copy, and the fastest copy of each turn leaves out the moments the host
+//! slowed it. On a shared host, whose second core comes and goes within a second, this
+//! repeats to a few percent where separate runs spread by a third; it leans towards the
+//! pool that needs fewer free cores (docs/performance.md). The final particles of all
+//! copies must agree bit for bit.
 
 use jetgrout::cases;
 use jetgrout::model::Case;
@@ -36,7 +37,7 @@ struct Scaling {
     one_thread_s: f64,
     threads_s: f64,
     speed_up: f64,
-    /// The same from the copies' mean times: what separate runs would measure.
+    /// The same from the copies' mean times.
     mean_one_thread_s: f64,
     mean_threads_s: f64,
 }
