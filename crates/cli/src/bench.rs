@@ -5,8 +5,6 @@
 //! prints one object a case, with the keys of `summary.json`; `--multigrid` preconditions
 //! the PPE of the case runs and the compression test's viscosity solve by multigrid.
 
-use jetgrout::cases;
-use jetgrout::model::Case;
 use jetgrout::run::{self as runner, RunOptions};
 use jetgrout::uct;
 use mps::solve::Preconditioner;
@@ -78,8 +76,7 @@ pub fn run(quick: bool, json: bool, multigrid: bool) -> Result<(), String> {
         rows.push(r);
     };
     for &(name, spacing, end) in RUNS.iter().filter(|r| !quick || r.1 >= 0.01) {
-        let text = cases::find(name).ok_or_else(|| format!("no embedded case {name}"))?;
-        let mut case = Case::from_toml(text, name).map_err(|e| e.to_string())?;
+        let (mut case, _) = crate::embedded(name)?;
         case.spacing_m = spacing;
         case.numerics.ppe_preconditioner = Preconditioner::multigrid_if(multigrid);
         case.end_time_s = if quick { end / 10.0 } else { end };

@@ -316,7 +316,8 @@ fn execute(command: Command) -> Result<(), Failure> {
             scaling: true,
             json,
             ..
-        } => scaling::run(rayon::current_num_threads().max(2), json),
+        } => embedded("dam-break")
+            .and_then(|(case, _)| scaling::run(&case, rayon::current_num_threads().max(2), json)),
         Command::Bench {
             quick,
             json,

@@ -8,10 +8,9 @@
 //! pool that needs fewer free cores (docs/performance.md). The final particles of all
 //! copies must agree bit for bit.
 
-use jetgrout::cases;
 use jetgrout::model::Case;
 use jetgrout::run::build;
-use mps::Simulation;
+use mps::{Particles, Simulation};
 use serde::Serialize;
 use std::time::Instant;
 
@@ -42,12 +41,10 @@ struct Scaling {
     mean_threads_s: f64,
 }
 
-/// Runs the embedded 10 mm dam break (1 s) on one thread and on `threads`, interleaved.
-pub fn run(threads: usize, json: bool) -> Result<(), String> {
-    let name = "dam-break";
-    let text = cases::find(name).ok_or_else(|| format!("no embedded case {name}"))?;
-    let case = Case::from_toml(text, name).map_err(|e| e.to_string())?;
-    let r = measure(&case, threads)?;
+/// Runs `case` (the embedded 10 mm dam break, 1 s) on one thread and on `threads`,
+/// interleaved, and prints what it measured.
+pub fn run(case: &Case, threads: usize, json: bool) -> Result<(), String> {
+    let r = measure(case, threads)?;
     if json {
         println!(
             "{}",
@@ -93,13 +90,15 @@ fn measure(case: &Case, threads: usize) -> Result<Scaling, String> {
             .map_err(|_| "the scaling run panicked".to_string())?
     })?;
     let p = &sims[0].particles;
-    let same = |q: &mps::Particles<2>| {
-        q.len() == p.len()
-            && (0..p.len()).all(|i| {
-                (q.position[i], q.velocity[i], q.pressure[i].to_bits())
-                    == (p.position[i], p.velocity[i], p.pressure[i].to_bits())
-            })
+    let bits = |q: &Particles<2>, i: usize| {
+        (
+            q.position[i].map(f64::to_bits),
+            q.velocity[i].map(f64::to_bits),
+            q.pressure[i].to_bits(),
+        )
     };
+    let same =
+        |q: &Particles<2>| q.len() == p.len() && (0..p.len()).all(|i| bits(q, i) == bits(p, i));
     if !sims.iter().all(|s| same(&s.particles)) {
         return Err(format!(
             "the runs on 1 and {threads} threads ended with different particles"
@@ -174,8 +173,7 @@ mod tests {
     /// every turn is timed.
     #[test]
     fn copies_on_one_and_two_threads_agree_bit_for_bit() {
-        let text = cases::find("dam-break").unwrap();
-        let mut case = Case::from_toml(text, "dam-break").unwrap();
+        let (mut case, _) = crate::embedded("dam-break").unwrap();
         case.end_time_s = 0.02;
         let r = measure(&case, 2).unwrap();
         assert!(r.steps >= 2 * TURN_STEPS as u64, "{} steps", r.steps);
